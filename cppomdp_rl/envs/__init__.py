@@ -1,0 +1,4 @@
+from .config import EnvConfig
+from .cppomdp_env import CPPOMDPEnv
+
+__all__ = ["CPPOMDPEnv", "EnvConfig"]

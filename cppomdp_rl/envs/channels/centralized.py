@@ -1,0 +1,20 @@
+"""CJCC and the NC benchmarks: one sensor sees the whole map and sends one block, always delivered."""
+
+from __future__ import annotations
+
+import torch
+
+from .base import Channel, Delivery
+
+
+class Centralized(Channel):
+    name = "centralized"
+
+    def deliver(self, actions, comm):
+        block = actions[:, 0]
+        refresh = self.grid.blocks[block] & comm[:, None, None]
+        collided, _ = self._none(comm)
+        return Delivery(refresh, comm.long(), collided, torch.where(comm, block, -1))
+
+    def views(self, true_map):
+        return true_map[:, None]

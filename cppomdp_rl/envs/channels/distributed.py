@@ -1,0 +1,27 @@
+"""DJCC: G buoys, buoy g sees and may send only block g, over a collision channel.
+
+A block is delivered iff exactly one buoy transmits; with two or more, every transmitter collides.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from ..grid import UNKNOWN
+from .base import Channel, Delivery
+
+
+class Distributed(Channel):
+    name = "distributed"
+
+    def deliver(self, actions, comm):
+        talking = (actions == 1) & comm[:, None]  # [B, G]
+        n_tx = talking.sum(-1)
+        single = n_tx == 1
+        block = talking.to(torch.uint8).argmax(-1)  # the lone transmitter where single
+        refresh = self.grid.blocks[block] & single[:, None, None]
+        collided = talking & (n_tx >= 2)[:, None]
+        return Delivery(refresh, n_tx, collided, torch.where(single, block, -1))
+
+    def views(self, true_map):
+        return torch.where(self.grid.blocks[None], true_map[:, None], UNKNOWN)

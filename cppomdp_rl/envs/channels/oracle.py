@@ -1,0 +1,20 @@
+"""OC: no bottleneck; the whole true map reaches the robot every slot (M̂ = M, Δ = 0)."""
+
+from __future__ import annotations
+
+import torch
+
+from .base import Channel, Delivery
+
+
+class Oracle(Channel):
+    name = "oracle"
+
+    def deliver(self, actions, comm):
+        N = self.cfg.N
+        refresh = torch.ones(1, N, N, dtype=torch.bool, device=comm.device).expand(self.B, N, N)
+        collided, block = self._none(comm)
+        return Delivery(refresh, torch.zeros_like(block), collided, block)
+
+    def views(self, true_map):
+        return true_map[:, None]

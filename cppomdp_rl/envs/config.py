@@ -1,0 +1,91 @@
+"""The one validated parameter object of the CP-POMDP world.
+
+Every number the paper or SPEC.md fixes lives here with its default; `validate()` raises a
+`ValueError` naming the key and the allowed range before anything is built.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+TASKS = ("debris", "muling")
+CHANNELS = ("centralized", "distributed", "oracle")
+SIGMA_SCHEDULES = ("constant", "progress")
+
+
+@dataclass
+class EnvConfig:
+    task: str = "muling"
+    channel: str = "centralized"
+    N: int = 12  # grid side; divisible by blocks_per_side
+    K: int = 100  # slots per episode
+    K_p: int = 5  # communication / map-dynamics period
+    blocks_per_side: int = 3  # the partition C has blocks_per_side**2 blocks
+    G: int = 9  # buoys in the distributed channel (one per block)
+    v_l: float = 1.0  # robot field of view radius (Euclidean); the paper gives no value
+    rho: float = 10.0  # final reward (Sec. V-B; Table II says 1.0)
+    sigma: float = 0.22  # intermediate reward (Table II)
+    sigma_schedule: str = "constant"  # "progress": sigma grows as the mission advances (Sec. V-B)
+    eta: float = 1.0  # collision penalty per colliding transmitter
+    n_targets: int = 2  # data muling
+    drift_power: float = 2.0  # P(z') ∝ (N - |z' - z|)^drift_power for openings and targets
+    aoi_cap: int = 0  # AoI value that stands for "never seen"; 0 means K
+    robot_cell_stays_free: bool = True  # a moving wall never closes over the robot's own cell
+
+    @property
+    def C(self) -> int:
+        return self.blocks_per_side**2
+
+    @property
+    def block(self) -> int:
+        return self.N // self.blocks_per_side
+
+    @property
+    def n_sensors(self) -> int:
+        return {"centralized": 1, "oracle": 1, "distributed": self.G}[self.channel]
+
+    @property
+    def sensor_actions(self) -> int:
+        return {"centralized": self.C, "oracle": 1, "distributed": 2}[self.channel]
+
+    @property
+    def aoi_max(self) -> int:
+        return self.aoi_cap or self.K
+
+    @classmethod
+    def from_kwargs(cls, **kwargs) -> "EnvConfig":
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(kwargs) - known)
+        if unknown:
+            raise ValueError(f"unknown env config key(s) {unknown}; known keys: {sorted(known)}")
+        return cls(**kwargs).validate()
+
+    def validate(self) -> "EnvConfig":
+        def need(ok: bool, key: str, allowed: str) -> None:
+            if not ok:
+                raise ValueError(f"env.{key}={getattr(self, key)!r} is invalid: must be {allowed}")
+
+        need(self.task in TASKS, "task", f"one of {TASKS}")
+        need(self.channel in CHANNELS, "channel", f"one of {CHANNELS}")
+        need(self.sigma_schedule in SIGMA_SCHEDULES, "sigma_schedule", f"one of {SIGMA_SCHEDULES}")
+        need(isinstance(self.blocks_per_side, int) and self.blocks_per_side >= 1, "blocks_per_side", "an integer >= 1")
+        need(
+            isinstance(self.N, int) and self.N >= 2 * self.blocks_per_side and self.N % self.blocks_per_side == 0,
+            "N",
+            f"an integer >= {2 * self.blocks_per_side} divisible by blocks_per_side={self.blocks_per_side}",
+        )
+        if self.task == "debris":
+            need(self.N >= 6, "N", "an integer >= 6 for the debris task (three two-row walls)")
+        need(isinstance(self.K, int) and self.K >= 1, "K", "an integer >= 1")
+        need(isinstance(self.K_p, int) and 1 <= self.K_p <= self.K, "K_p", f"an integer in [1, K={self.K}]")
+        if self.channel == "distributed":
+            need(self.G == self.C, "G", f"equal to the number of blocks C={self.C} (one buoy per block)")
+        need(self.v_l >= 0, "v_l", ">= 0")
+        need(self.rho > 0, "rho", "> 0")
+        need(self.sigma >= 0, "sigma", ">= 0")
+        need(self.eta >= 0, "eta", ">= 0")
+        need(isinstance(self.n_targets, int) and 1 <= self.n_targets <= 2, "n_targets", "1 or 2")
+        need(self.drift_power >= 0, "drift_power", ">= 0")
+        need(isinstance(self.aoi_cap, int) and 0 <= self.aoi_cap <= 255, "aoi_cap", "an integer in [0, 255] (0 means K)")
+        need(self.aoi_max <= 255, "K", "<= 255 unless aoi_cap is set (AoI is stored as uint8)")
+        return self

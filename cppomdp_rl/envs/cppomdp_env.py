@@ -1,0 +1,272 @@
+"""The CP-POMDP world of Mason et al. as a TorchRL environment batched over B grids.
+
+Two agent groups under nested keys (TorchRL's multi-agent convention):
+
+    ("robot",   "observation")  uint8 [B, 4, N, N]     belief, AoI, robot one-hot, vessel one-hot
+    ("robot",   "action")       long  [B]              0..3 = (1,0), (-1,0), (0,1), (0,-1)
+    ("robot",   "reward")       float [B, 1]           ρ on success, σ when χ holds, else 0
+    ("sensors", "observation")  uint8 [B, G, 5, N, N]  the robot's 4 channels + the sensor's view
+    ("sensors", "comm_slot")    bool  [B, G, 1]        this slot is a communication slot
+    ("sensors", "action")       long  [B, G]           block 0..C-1 (centralized) or 0/1 (distributed)
+    ("sensors", "reward")       float [B, G, 1]        per-slot share of the sensor reward (see below)
+    ("episode", ...)            [B, 1]                 running n_step, success, return, transmissions,
+                                                       collisions, deliveries: final values when done
+    "slot"                      long  [B, 1]           k, the slot index of the observation
+
+Timing (SPEC.md): all agents act on the observation at slot k; the move, the map change and the
+delivery take effect together and show at k+1. Map dynamics run when (k+1) mod K_p = 0; sensor
+actions are used only when k mod K_p = 0 and ignored otherwise.
+
+The sensor reward of SPEC (at a communication slot k: the robot's rewards summed over
+k..k+K_p-1, or -η for a buoy that transmitted into a collision) is emitted slot by slot: each
+slot of the window carries the robot's reward, except for the colliders, who get -η at slot k and
+0 for the rest of that window. Summed over a window it is exactly SPEC's value;
+`SensorDecisionEnv` does that sum for sensor training.
+
+Observations are uint8: 2.3 kB per robot observation instead of 9.2 kB in float32, which is what
+bounds both the step and the replay buffer; networks convert and normalise on the way in.
+Rows stepped after they are done stay frozen (no reward, no counters) until reset.
+"""
+
+from __future__ import annotations
+
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import Bounded, Categorical, Composite, Unbounded
+from torchrl.envs import EnvBase
+
+from .channels import CHANNELS
+from .config import EnvConfig
+from .grid import FREE, UNKNOWN, Grid
+from .scenarios import SCENARIOS
+
+EPISODE_KEYS = ("n_step", "success", "return", "transmissions", "collisions", "deliveries")
+
+
+class CPPOMDPEnv(EnvBase):
+    batch_locked = True
+
+    def __init__(
+        self,
+        config: EnvConfig | None = None,
+        num_envs: int = 1,
+        device: str | torch.device = "cpu",
+        seed: int | None = None,
+        record_heatmaps: bool = False,
+        **env_kwargs,
+    ):
+        if config is not None and env_kwargs:
+            raise ValueError(f"pass either config or keyword arguments, not both: {sorted(env_kwargs)}")
+        cfg = config.validate() if config is not None else EnvConfig.from_kwargs(**env_kwargs)
+        if not isinstance(num_envs, int) or num_envs < 1:
+            raise ValueError(f"num_envs={num_envs!r} is invalid: must be an integer >= 1")
+        super().__init__(batch_size=torch.Size([num_envs]), device=torch.device(device))
+        self.cfg, self.B = cfg, num_envs
+        dev = self.device
+        self.grid = Grid(cfg.N, cfg.blocks_per_side, cfg.v_l, dev)
+        self.scenario = SCENARIOS[cfg.task](cfg, self.grid, num_envs)
+        self.channel = CHANNELS[cfg.channel](cfg, self.grid, num_envs)
+        self.G = cfg.n_sensors
+        self.rng = torch.Generator(device=dev)
+        self.rng.manual_seed(0 if seed is None else seed)
+        self.record_heatmaps = record_heatmaps
+        self._alloc_state()
+        self.reset_heatmaps()
+        self._make_specs()
+
+    # ------------------------------------------------------------------ state
+    def _alloc_state(self):
+        B, N, G, dev = self.B, self.cfg.N, self.G, self.device
+        z = lambda *s, dtype=torch.long: torch.zeros(*s, dtype=dtype, device=dev)  # noqa: E731
+        self.pos = z(B, 2)  # robot (x, y)
+        self.vessel = z(B, 2)  # (x_f, N-1)
+        self.k = z(B)
+        self.map = torch.full((B, N, N), FREE, dtype=torch.uint8, device=dev)
+        self.belief = z(B, N, N, dtype=torch.uint8)
+        self.aoi = torch.full((B, N, N), self.cfg.aoi_max, dtype=torch.uint8, device=dev)
+        self.terminated = torch.ones(B, dtype=torch.bool, device=dev)  # nothing started yet
+        self.truncated = z(B, dtype=torch.bool)
+        self.window_collided = z(B, G, dtype=torch.bool)
+        self.ep_return = z(B, dtype=torch.float32)
+        self.ep_tx, self.ep_coll, self.ep_deliv = z(B), z(B), z(B)
+
+    def reset_heatmaps(self):
+        N, C = self.cfg.N, self.cfg.C
+        self.heat_visits = torch.zeros(N * N, dtype=torch.float64, device=self.device)
+        self.heat_blocks = torch.zeros(C, dtype=torch.float64, device=self.device)
+
+    def heatmaps(self) -> dict[str, torch.Tensor]:
+        """Robot-location counts [N, N] (row 0 = bottom) and delivered-block counts [C] so far."""
+        return {"visits": self.heat_visits.view(self.cfg.N, self.cfg.N).clone(), "blocks": self.heat_blocks.clone()}
+
+    @property
+    def done(self) -> torch.Tensor:
+        return self.terminated | self.truncated
+
+    # ------------------------------------------------------------------ specs
+    def _make_specs(self):
+        B, N, G, cfg = self.B, self.cfg.N, self.G, self.cfg
+        top = max(3, cfg.aoi_max)
+        flag = lambda *s: Categorical(2, shape=s, dtype=torch.bool, device=self.device)  # noqa: E731
+        count = lambda: Unbounded(shape=(B, 1), dtype=torch.long, device=self.device)  # noqa: E731
+        self.full_observation_spec = Composite(
+            robot=Composite(
+                observation=Bounded(0, top, shape=(B, 4, N, N), dtype=torch.uint8, device=self.device),
+                shape=(B,),
+            ),
+            sensors=Composite(
+                observation=Bounded(0, top, shape=(B, G, 5, N, N), dtype=torch.uint8, device=self.device),
+                comm_slot=flag(B, G, 1),
+                shape=(B, G),
+            ),
+            episode=Composite(
+                n_step=count(), success=flag(B, 1), transmissions=count(), collisions=count(),
+                deliveries=count(), shape=(B,),
+                **{"return": Unbounded(shape=(B, 1), device=self.device)},
+            ),
+            slot=count(),
+            shape=(B,),
+        )
+        self.full_action_spec = Composite(
+            robot=Composite(action=Categorical(4, shape=(B,), device=self.device), shape=(B,)),
+            sensors=Composite(
+                action=Categorical(cfg.sensor_actions, shape=(B, G), device=self.device), shape=(B, G)
+            ),
+            shape=(B,),
+        )
+        self.full_reward_spec = Composite(
+            robot=Composite(reward=Unbounded(shape=(B, 1), device=self.device), shape=(B,)),
+            sensors=Composite(reward=Unbounded(shape=(B, G, 1), device=self.device), shape=(B, G)),
+            shape=(B,),
+        )
+        self.full_done_spec = Composite(
+            done=flag(B, 1), terminated=flag(B, 1), truncated=flag(B, 1), shape=(B,)
+        )
+
+    # ------------------------------------------------------------------ dynamics
+    def _set_seed(self, seed: int | None):
+        self.rng.manual_seed(0 if seed is None else int(seed))
+
+    def _sense_and_receive(self, refresh: torch.Tensor, rows: torch.Tensor | None = None):
+        """Belief/AoI update at the new slot: FOV ∪ delivered cells become the true map, AoI 0."""
+        refresh = refresh | self.grid.fov[self.grid.cell_id(self.pos)]
+        if rows is not None:
+            refresh = refresh & rows[:, None, None]
+            grow = self.aoi
+        else:
+            grow = self.aoi.clamp(max=self.cfg.aoi_max - 1) + 1
+        self.belief = torch.where(refresh, self.map, self.belief)
+        self.aoi = torch.where(refresh, torch.zeros((), dtype=torch.uint8, device=self.device), grow)
+
+    def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
+        # State is replaced, never written in place: earlier outputs may still alias it.
+        B, N, dev = self.B, self.cfg.N, self.device
+        mask = None if tensordict is None else tensordict.get("_reset", None)
+        mask = torch.ones(B, dtype=torch.bool, device=dev) if mask is None else mask.reshape(B).to(dev)
+        rows = mask.nonzero().squeeze(-1)
+        n = rows.numel()
+        start_x = torch.randint(N, (n,), generator=self.rng, device=dev)
+        vessel_x = torch.randint(N, (n,), generator=self.rng, device=dev)
+        self.pos = self.pos.index_put((rows,), torch.stack([start_x, torch.zeros_like(start_x)], -1))
+        self.vessel = self.vessel.index_put((rows,), torch.stack([vessel_x, torch.full_like(vessel_x, N - 1)], -1))
+        self.scenario.reset(rows, self.pos, self.rng)
+        self.scenario.visit(self.pos, mask)  # a target drawn on the robot's start cell is visited
+        keep = ~mask
+        self.k, self.ep_tx, self.ep_coll, self.ep_deliv = (t * keep for t in (self.k, self.ep_tx, self.ep_coll, self.ep_deliv))
+        self.ep_return = self.ep_return * keep
+        self.terminated, self.truncated = self.terminated & keep, self.truncated & keep
+        self.window_collided = self.window_collided & keep[:, None]
+        self.belief = torch.where(mask[:, None, None], UNKNOWN, self.belief).to(torch.uint8)
+        self.aoi = torch.where(mask[:, None, None], self.cfg.aoi_max, self.aoi).to(torch.uint8)
+        self.map = torch.where(mask[:, None, None], self.scenario.true_map(self.grid.cell_id(self.pos)), self.map)
+        oracle = self.cfg.channel == "oracle"
+        self._sense_and_receive(torch.full_like(self.belief, oracle, dtype=torch.bool), rows=mask)
+        if self.record_heatmaps:
+            self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[rows]), minlength=N * N)
+        out = self._observe()
+        out.update(self._done_td())
+        return out
+
+    def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        cfg, grid, B = self.cfg, self.grid, self.B
+        live = ~self.done
+        comm = live & (self.k % cfg.K_p == 0)
+        action = tensordict.get(("robot", "action")).reshape(B).long()
+        sensor_action = tensordict.get(("sensors", "action")).reshape(B, self.G).long()
+
+        # 1. The move, against the map of slot k.
+        attempted = self.pos + grid.moves[action]
+        inside = grid.inside(attempted)
+        entering = self.map.view(B, -1).gather(1, grid.cell_id(attempted.clamp(0, cfg.N - 1))[:, None]).squeeze(1)
+        entering = torch.where(inside, entering, torch.zeros_like(entering))  # UNKNOWN off the map
+        chi = self.scenario.progress(self.pos, attempted, action, self.vessel, entering)
+        moved = live & inside & (entering != 2)  # OBSTACLE
+        self.pos = torch.where(moved[:, None], attempted, self.pos)
+        self.scenario.visit(self.pos, live)
+        success = live & self.scenario.complete() & (self.pos == self.vessel).all(-1)
+        sigma = cfg.sigma * (1 + self.scenario.stage(self.pos)) if cfg.sigma_schedule == "progress" else cfg.sigma
+        reward = torch.where(success, cfg.rho, torch.where(chi & live, sigma, 0.0)).float()
+
+        # 2. The map of slot k+1.
+        self.k = self.k + live.long()
+        drift = live & ~success & (self.k % cfg.K_p == 0)
+        self.scenario.drift(drift, self.rng)
+        self.scenario.visit(self.pos, drift)  # a target that drifts onto the robot is visited
+        self.map = self.scenario.true_map(grid.cell_id(self.pos))
+
+        # 3. The channel, then the robot's own sensing.
+        d = self.channel.deliver(sensor_action, comm)
+        self._sense_and_receive(d.refresh)
+
+        # 4. Sensor reward shares and episode counters.
+        self.window_collided = torch.where(comm[:, None], d.collided, self.window_collided)
+        sensor_reward = torch.where(self.window_collided | ~live[:, None], 0.0, reward[:, None])
+        sensor_reward = sensor_reward - cfg.eta * (d.collided & comm[:, None]).float()
+        self.ep_return = self.ep_return + reward
+        self.ep_tx = self.ep_tx + d.transmissions * comm
+        self.ep_coll = self.ep_coll + (comm & d.collided.any(-1)).long()
+        self.ep_deliv = self.ep_deliv + (d.block >= 0).long()
+        self.terminated = self.terminated | success
+        self.truncated = self.truncated | (live & ~success & (self.k >= cfg.K))
+        if self.record_heatmaps:
+            self.heat_visits += torch.bincount(grid.cell_id(self.pos[live]), minlength=cfg.N**2)
+            self.heat_blocks += torch.bincount(d.block[d.block >= 0], minlength=cfg.C)
+
+        out = self._observe()
+        out.update(self._done_td())
+        out.set(("robot", "reward"), reward[:, None])
+        out.set(("sensors", "reward"), sensor_reward[..., None])
+        return out
+
+    # ------------------------------------------------------------------ outputs
+    def _observe(self) -> TensorDict:
+        B, G, N = self.B, self.G, self.cfg.N
+        cells = self.grid.one_hot
+        robot = torch.stack(
+            [self.belief, self.aoi, cells[self.grid.cell_id(self.pos)], cells[self.grid.cell_id(self.vessel)]], 1
+        )
+        views = self.channel.views(self.map)  # [B, G, N, N]
+        sensors = torch.cat([robot[:, None].expand(B, G, 4, N, N), views[:, :, None]], 2)
+        comm = (self.k % self.cfg.K_p == 0)[:, None, None].expand(B, G, 1)
+        n_step = self.k[:, None]
+        episode = TensorDict(
+            {
+                "n_step": n_step, "success": self.terminated[:, None], "return": self.ep_return[:, None],
+                "transmissions": self.ep_tx[:, None], "collisions": self.ep_coll[:, None],
+                "deliveries": self.ep_deliv[:, None],
+            },
+            batch_size=[B],
+        )
+        return TensorDict(
+            {
+                "robot": TensorDict({"observation": robot}, batch_size=[B]),
+                "sensors": TensorDict({"observation": sensors, "comm_slot": comm}, batch_size=[B, G]),
+                "episode": episode,
+                "slot": n_step.clone(),
+            },
+            batch_size=[B],
+            device=self.device,
+        )
+
+    def _done_td(self) -> dict:
+        return {"done": self.done[:, None], "terminated": self.terminated[:, None], "truncated": self.truncated[:, None]}

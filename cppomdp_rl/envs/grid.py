@@ -1,0 +1,61 @@
+"""Geometry of the N×N grid, shared by the simulator, the channels and the planner.
+
+Coordinates are 0-indexed: column x = 0..N-1 (left→right), row y = 0..N-1 (bottom→top), cell id
+y*N + x, and image tensors are indexed [..., y, x]. Every per-position quantity (field of view,
+one-hot, block membership) is a precomputed table so that the step only gathers.
+"""
+
+from __future__ import annotations
+
+import torch
+
+# Map cell values, shared by the true map M and the belief M̂.
+UNKNOWN, FREE, OBSTACLE, TARGET = 0, 1, 2, 3
+
+# Robot actions in the paper's order: (1,0), (-1,0), (0,1), (0,-1) as (dx, dy).
+MOVES = ((1, 0), (-1, 0), (0, 1), (0, -1))
+
+
+class Grid:
+    def __init__(self, N: int, blocks_per_side: int, v_l: float, device: torch.device):
+        self.N, self.device = N, device
+        ys, xs = torch.meshgrid(torch.arange(N, device=device), torch.arange(N, device=device), indexing="ij")
+        self.xs, self.ys = xs, ys  # [N, N]
+        cells = torch.stack([xs.flatten(), ys.flatten()], -1)  # [N*N, 2], cell id -> (x, y)
+        self.cell_xy = cells
+        d2 = ((cells[:, None, :] - cells[None, :, :]) ** 2).sum(-1).float()  # [N*N, N*N]
+        self.fov = (d2 <= v_l * v_l + 1e-9).view(N * N, N, N)  # fov[c] = cells seen from c
+        self.one_hot = torch.eye(N * N, dtype=torch.uint8, device=device).view(N * N, N, N)
+        b = N // blocks_per_side
+        block_of_cell = (ys // b) * blocks_per_side + (xs // b)  # [N, N], row-major from bottom-left
+        self.block_of_cell = block_of_cell
+        C = blocks_per_side**2
+        self.blocks = block_of_cell[None] == torch.arange(C, device=device)[:, None, None]  # [C, N, N]
+        centres = torch.stack(
+            [(torch.arange(C, device=device) % blocks_per_side) * b + (b - 1) / 2,
+             (torch.arange(C, device=device) // blocks_per_side) * b + (b - 1) / 2], -1
+        )
+        self.block_centres = centres.float()  # [C, 2] (x, y)
+        self.moves = torch.tensor(MOVES, device=device)  # [4, 2]
+
+    def cell_id(self, pos: torch.Tensor) -> torch.Tensor:
+        return pos[..., 1] * self.N + pos[..., 0]
+
+    def inside(self, pos: torch.Tensor) -> torch.Tensor:
+        return ((pos >= 0) & (pos < self.N)).all(-1)
+
+
+class DriftSampler:
+    """Draws z' with P(z' = z) ∝ (N - |z - z_prev|)^power, per coordinate, by inverse CDF."""
+
+    def __init__(self, N: int, power: float, device: torch.device):
+        z = torch.arange(N, device=device, dtype=torch.float64)
+        w = (N - (z[None, :] - z[:, None]).abs()) ** power  # [prev, next]
+        cdf = (w / w.sum(-1, keepdim=True)).cumsum(-1)
+        cdf[:, -1] = 1.0 + 1e-6  # guard the float round-off at the top end
+        self.cdf = cdf.float()
+
+    def __call__(self, prev: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
+        u = torch.rand(prev.shape, generator=generator, device=prev.device)
+        rows = self.cdf[prev.flatten()]  # [n, N]
+        return torch.searchsorted(rows, u.flatten()[:, None], right=True).view(prev.shape).clamp_(max=self.cdf.shape[0] - 1)

@@ -1,0 +1,68 @@
+"""What a task must provide to the simulator: its moving map, its progress indicator χ and its goal.
+
+One task = one file = one class batched over the env dimension (as in VMAS). The simulator
+(`cppomdp_env.py`) owns the robot, the belief, the AoI and the channel; a scenario owns only what
+is specific to the task: walls or targets, how they drift, and when the robot makes progress.
+"""
+
+from __future__ import annotations
+
+import abc
+
+import torch
+
+from ..config import EnvConfig
+from ..grid import DriftSampler, Grid
+
+
+class Scenario(abc.ABC):
+    name: str = ""
+
+    def __init__(self, cfg: EnvConfig, grid: Grid, batch: int):
+        self.cfg, self.grid, self.B = cfg, grid, batch
+        self.device = grid.device
+        self.drifter = DriftSampler(cfg.N, cfg.drift_power, grid.device)
+
+    @abc.abstractmethod
+    def reset(self, rows: torch.Tensor, robot: torch.Tensor, generator: torch.Generator) -> None:
+        """Draws a fresh task state for the env rows `rows` (a LongTensor); `robot` is [B, 2]."""
+
+    @abc.abstractmethod
+    def drift(self, mask: torch.Tensor, generator: torch.Generator) -> None:
+        """Resamples the moving parts of the map where `mask` [B] is True (a dynamics slot)."""
+
+    @abc.abstractmethod
+    def true_map(self, robot_cell: torch.Tensor) -> torch.Tensor:
+        """The true map M [B, N, N] (uint8 cell codes) for the current task state."""
+
+    @abc.abstractmethod
+    def progress(self, pos, attempted, action, vessel, entering) -> torch.Tensor:
+        """χ(s(k), a(k)) [B] bool from the state at slot k and the attempted move.
+
+        `entering` [B] is M_k at the attempted cell (UNKNOWN where the move leaves the map).
+        """
+
+    def visit(self, pos: torch.Tensor, mask: torch.Tensor) -> None:
+        """Marks as visited the targets that share the robot's cell (rows where `mask`)."""
+
+    def complete(self) -> torch.Tensor:
+        """[B] bool: every target visited, so reaching the vessel ends the mission."""
+        return torch.ones(self.B, dtype=torch.bool, device=self.device)
+
+    @abc.abstractmethod
+    def stage(self, pos: torch.Tensor) -> torch.Tensor:
+        """[B] float in [0, 1]: how far the mission has advanced (for sigma_schedule='progress')."""
+
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        return {}
+
+
+def closer(attempted: torch.Tensor, pos: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
+    """True where the attempted move reduces the Euclidean distance to `goal` (same shapes [..., 2])."""
+    d_new = ((attempted - goal) ** 2).sum(-1)
+    d_old = ((pos - goal) ** 2).sum(-1)
+    return d_new < d_old
+
+
+def distance(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    return ((a - b).float() ** 2).sum(-1).sqrt()

@@ -1,0 +1,64 @@
+"""Data muling (paper Appendix B): visit every drifting target node, then reach the vessel."""
+
+from __future__ import annotations
+
+import torch
+
+from ..grid import FREE, TARGET
+from .base import Scenario, closer, distance
+
+
+class Muling(Scenario):
+    name = "muling"
+
+    def __init__(self, cfg, grid, batch):
+        super().__init__(cfg, grid, batch)
+        T = cfg.n_targets
+        self.targets = torch.zeros(batch, T, 2, dtype=torch.long, device=self.device)  # (x, y)
+        self.active = torch.zeros(batch, T, dtype=torch.bool, device=self.device)
+
+    def reset(self, rows, robot, generator):
+        n, T = rows.numel(), self.cfg.n_targets
+        self.targets[rows] = torch.randint(self.cfg.N, (n, T, 2), generator=generator, device=self.device)
+        self.active[rows] = True
+
+    def drift(self, mask, generator):
+        moved = self.drifter(self.targets, generator)  # each coordinate independently
+        self.targets = torch.where((mask[:, None] & self.active)[..., None], moved, self.targets)
+
+    def visit(self, pos, mask):
+        here = (self.targets == pos[:, None, :]).all(-1)
+        self.active = self.active & ~(here & mask[:, None])
+
+    def complete(self):
+        return ~self.active.any(-1)
+
+    def true_map(self, robot_cell):
+        B, N = self.B, self.cfg.N
+        cells = self.grid.cell_id(self.targets)  # [B, T]
+        values = torch.where(self.active, TARGET, FREE).to(torch.uint8)
+        m = torch.full((B, N * N), FREE, dtype=torch.uint8, device=self.device)
+        # amax, not a plain scatter: two targets may share a cell, one visited, one not.
+        return m.scatter_reduce(1, cells, values, reduce="amax").view(B, N, N)
+
+    def progress(self, pos, attempted, action, vessel, entering):
+        t, act = self.targets, self.active
+        n_active = act.sum(-1)
+        nearer = closer(attempted[:, None], pos[:, None], t)  # [B, T]
+        if self.cfg.n_targets == 2:
+            d_robot = distance(pos[:, None], t)  # [B, 2]
+            d_vessel = distance(t, vessel[:, None])  # [B, 2]
+            # Visiting i first is shorter: ‖x−t_i‖ + ‖t_j−x_v‖ < ‖x−t_j‖ + ‖t_i−x_v‖ (t_i–t_j cancels).
+            first = d_robot + d_vessel.flip(-1) < d_robot.flip(-1) + d_vessel
+            two_left = (n_active == 2) & (nearer & first).any(-1)
+        else:
+            two_left = torch.zeros_like(n_active, dtype=torch.bool)
+        one_left = (n_active == 1) & (nearer & act).any(-1)
+        none_left = (n_active == 0) & closer(attempted, pos, vessel)
+        return two_left | one_left | none_left
+
+    def stage(self, pos):
+        return (~self.active).sum(-1).float() / self.cfg.n_targets
+
+    def state_dict(self):
+        return {"targets": self.targets, "active": self.active}

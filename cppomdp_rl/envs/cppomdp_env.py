@@ -39,6 +39,7 @@ from .channels import CHANNELS
 from .config import EnvConfig
 from .grid import FREE, UNKNOWN, Grid
 from .scenarios import SCENARIOS
+from .scenarios.base import same_cell
 
 EPISODE_KEYS = ("n_step", "success", "return", "transmissions", "collisions", "deliveries")
 
@@ -75,15 +76,17 @@ class CPPOMDPEnv(EnvBase):
         self._make_specs()
 
     # ------------------------------------------------------------------ state
+    # Maps are kept flat, [B, N*N] over cell ids y*N + x, so that sensing and delivery scatter a
+    # few cell ids per grid instead of masking whole maps.
     def _alloc_state(self):
-        B, N, G, dev = self.B, self.cfg.N, self.G, self.device
+        B, N2, G, dev = self.B, self.cfg.N**2, self.G, self.device
         z = lambda *s, dtype=torch.long: torch.zeros(*s, dtype=dtype, device=dev)  # noqa: E731
         self.pos = z(B, 2)  # robot (x, y)
         self.vessel = z(B, 2)  # (x_f, N-1)
         self.k = z(B)
-        self.map = torch.full((B, N, N), FREE, dtype=torch.uint8, device=dev)
-        self.belief = z(B, N, N, dtype=torch.uint8)
-        self.aoi = torch.full((B, N, N), self.cfg.aoi_max, dtype=torch.uint8, device=dev)
+        self.map = torch.full((B, N2), FREE, dtype=torch.uint8, device=dev)
+        self.belief = z(B, N2, dtype=torch.uint8)
+        self.aoi = torch.full((B, N2), self.cfg.aoi_max, dtype=torch.uint8, device=dev)
         self.terminated = torch.ones(B, dtype=torch.bool, device=dev)  # nothing started yet
         self.truncated = z(B, dtype=torch.bool)
         self.window_collided = z(B, G, dtype=torch.bool)
@@ -147,16 +150,34 @@ class CPPOMDPEnv(EnvBase):
     def _set_seed(self, seed: int | None):
         self.rng.manual_seed(0 if seed is None else int(seed))
 
-    def _sense_and_receive(self, refresh: torch.Tensor, rows: torch.Tensor | None = None):
-        """Belief/AoI update at the new slot: FOV ∪ delivered cells become the true map, AoI 0."""
-        refresh = refresh | self.grid.fov[self.grid.cell_id(self.pos)]
+    def _sense_and_receive(self, delivered: torch.Tensor | None, rows: torch.Tensor | None = None):
+        """Belief/AoI at the new slot: the FOV and the delivered cells become the true map, AoI 0.
+
+        `delivered` [B, m] cell ids (-1: none) or None for the whole map; `rows` limits the update
+        (at reset, where AoI must not grow).
+        """
+        here = self.grid.cell_id(self.pos)
+        if rows is None:
+            self.aoi = self.aoi.clamp(max=self.cfg.aoi_max - 1) + 1
+        if delivered is None:  # the oracle channel: M̂ = M, Δ = 0
+            sel = torch.ones_like(here, dtype=torch.bool) if rows is None else rows
+            self.belief = torch.where(sel[:, None], self.map, self.belief)
+            self.aoi = torch.where(sel[:, None], 0, self.aoi).to(torch.uint8)
+            return
+        cells = self.grid.fov_cells[here]
+        if delivered.shape[1]:
+            cells = torch.cat([cells, delivered], 1)
+        # Padding and "nothing delivered" point at the robot's own cell, which is refreshed anyway.
+        cells = torch.where(cells >= 0, cells, here[:, None])
         if rows is not None:
-            refresh = refresh & rows[:, None, None]
-            grow = self.aoi
+            cells = torch.where(rows[:, None], cells, here[:, None])
+            keep = ~rows[:, None]
+            value = torch.where(keep, self.belief.gather(1, cells), self.map.gather(1, cells))
+            age = torch.where(keep, self.aoi.gather(1, cells), 0).to(torch.uint8)
         else:
-            grow = self.aoi.clamp(max=self.cfg.aoi_max - 1) + 1
-        self.belief = torch.where(refresh, self.map, self.belief)
-        self.aoi = torch.where(refresh, torch.zeros((), dtype=torch.uint8, device=self.device), grow)
+            value, age = self.map.gather(1, cells), torch.zeros_like(cells, dtype=torch.uint8)
+        self.belief = self.belief.scatter(1, cells, value)
+        self.aoi = self.aoi.scatter(1, cells, age)
 
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
         # State is replaced, never written in place: earlier outputs may still alias it.
@@ -176,11 +197,11 @@ class CPPOMDPEnv(EnvBase):
         self.ep_return = self.ep_return * keep
         self.terminated, self.truncated = self.terminated & keep, self.truncated & keep
         self.window_collided = self.window_collided & keep[:, None]
-        self.belief = torch.where(mask[:, None, None], UNKNOWN, self.belief).to(torch.uint8)
-        self.aoi = torch.where(mask[:, None, None], self.cfg.aoi_max, self.aoi).to(torch.uint8)
-        self.map = torch.where(mask[:, None, None], self.scenario.true_map(self.grid.cell_id(self.pos)), self.map)
+        self.belief = torch.where(mask[:, None], UNKNOWN, self.belief).to(torch.uint8)
+        self.aoi = torch.where(mask[:, None], self.cfg.aoi_max, self.aoi).to(torch.uint8)
+        self.map = torch.where(mask[:, None], self.scenario.true_map(self.grid.cell_id(self.pos)), self.map)
         oracle = self.cfg.channel == "oracle"
-        self._sense_and_receive(torch.full_like(self.belief, oracle, dtype=torch.bool), rows=mask)
+        self._sense_and_receive(None if oracle else self.pos.new_empty(B, 0), rows=mask)
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[rows]), minlength=N * N)
         out = self._observe()
@@ -197,13 +218,13 @@ class CPPOMDPEnv(EnvBase):
         # 1. The move, against the map of slot k.
         attempted = self.pos + grid.moves[action]
         inside = grid.inside(attempted)
-        entering = self.map.view(B, -1).gather(1, grid.cell_id(attempted.clamp(0, cfg.N - 1))[:, None]).squeeze(1)
+        entering = self.map.gather(1, grid.cell_id(attempted.clamp(0, cfg.N - 1))[:, None]).squeeze(1)
         entering = torch.where(inside, entering, torch.zeros_like(entering))  # UNKNOWN off the map
         chi = self.scenario.progress(self.pos, attempted, action, self.vessel, entering)
         moved = live & inside & (entering != 2)  # OBSTACLE
         self.pos = torch.where(moved[:, None], attempted, self.pos)
         self.scenario.visit(self.pos, live)
-        success = live & self.scenario.complete() & (self.pos == self.vessel).all(-1)
+        success = live & self.scenario.complete() & same_cell(self.pos, self.vessel)
         sigma = cfg.sigma * (1 + self.scenario.stage(self.pos)) if cfg.sigma_schedule == "progress" else cfg.sigma
         reward = torch.where(success, cfg.rho, torch.where(chi & live, sigma, 0.0)).float()
 
@@ -216,7 +237,7 @@ class CPPOMDPEnv(EnvBase):
 
         # 3. The channel, then the robot's own sensing.
         d = self.channel.deliver(sensor_action, comm)
-        self._sense_and_receive(d.refresh)
+        self._sense_and_receive(d.cells)
 
         # 4. Sensor reward shares and episode counters.
         self.window_collided = torch.where(comm[:, None], d.collided, self.window_collided)
@@ -241,12 +262,18 @@ class CPPOMDPEnv(EnvBase):
     # ------------------------------------------------------------------ outputs
     def _observe(self) -> TensorDict:
         B, G, N = self.B, self.G, self.cfg.N
-        cells = self.grid.one_hot
-        robot = torch.stack(
-            [self.belief, self.aoi, cells[self.grid.cell_id(self.pos)], cells[self.grid.cell_id(self.vessel)]], 1
-        )
-        views = self.channel.views(self.map)  # [B, G, N, N]
-        sensors = torch.cat([robot[:, None].expand(B, G, 4, N, N), views[:, :, None]], 2)
+        N2 = N * N
+        # One buffer for both groups: the robot's observation is a view of sensor 0's first four
+        # channels, so each step writes the shared channels once (plus once per extra buoy).
+        sensors = torch.empty(B, G, 5, N2, dtype=torch.uint8, device=self.device)
+        sensors[:, 0, 0] = self.belief
+        sensors[:, 0, 1] = self.aoi
+        sensors[:, 0, 2] = self.grid.cell_ids == self.grid.cell_id(self.pos)[:, None]
+        sensors[:, 0, 3] = self.grid.cell_ids == self.grid.cell_id(self.vessel)[:, None]
+        if G > 1:
+            sensors[:, 1:, :4] = sensors[:, :1, :4]
+        sensors[:, :, 4] = self.channel.views(self.map)
+        robot = sensors[:, 0, :4]
         comm = (self.k % self.cfg.K_p == 0)[:, None, None].expand(B, G, 1)
         n_step = self.k[:, None]
         episode = TensorDict(
@@ -259,8 +286,8 @@ class CPPOMDPEnv(EnvBase):
         )
         return TensorDict(
             {
-                "robot": TensorDict({"observation": robot}, batch_size=[B]),
-                "sensors": TensorDict({"observation": sensors, "comm_slot": comm}, batch_size=[B, G]),
+                "robot": TensorDict({"observation": robot.view(B, 4, N, N)}, batch_size=[B]),
+                "sensors": TensorDict({"observation": sensors.view(B, G, 5, N, N), "comm_slot": comm}, batch_size=[B, G]),
                 "episode": episode,
                 "slot": n_step.clone(),
             },

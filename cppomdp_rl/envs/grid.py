@@ -23,14 +23,22 @@ class Grid:
         self.xs, self.ys = xs, ys  # [N, N]
         cells = torch.stack([xs.flatten(), ys.flatten()], -1)  # [N*N, 2], cell id -> (x, y)
         self.cell_xy = cells
+        self.cell_ids = torch.arange(N * N, device=device)
         d2 = ((cells[:, None, :] - cells[None, :, :]) ** 2).sum(-1).float()  # [N*N, N*N]
         self.fov = (d2 <= v_l * v_l + 1e-9).view(N * N, N, N)  # fov[c] = cells seen from c
-        self.one_hot = torch.eye(N * N, dtype=torch.uint8, device=device).view(N * N, N, N)
+        # The same field of view as a padded list of cell ids per position, so the step scatters
+        # O(|FOV|) values instead of masking all N*N cells; padding repeats the centre cell.
+        n_fov = int(self.fov.flatten(1).sum(-1).max())
+        order = torch.sort(self.fov.flatten(1).to(torch.uint8), dim=1, descending=True, stable=True).indices
+        seen = order[:, :n_fov]
+        valid = self.fov.flatten(1).gather(1, seen)
+        self.fov_cells = torch.where(valid, seen, torch.arange(N * N, device=device)[:, None])  # [N*N, F]
         b = N // blocks_per_side
         block_of_cell = (ys // b) * blocks_per_side + (xs // b)  # [N, N], row-major from bottom-left
         self.block_of_cell = block_of_cell
         C = blocks_per_side**2
         self.blocks = block_of_cell[None] == torch.arange(C, device=device)[:, None, None]  # [C, N, N]
+        self.block_cells = self.blocks.flatten(1).nonzero()[:, 1].view(C, b * b)  # [C, b*b] cell ids
         centres = torch.stack(
             [(torch.arange(C, device=device) % blocks_per_side) * b + (b - 1) / 2,
              (torch.arange(C, device=device) // blocks_per_side) * b + (b - 1) / 2], -1

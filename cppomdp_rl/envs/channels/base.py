@@ -17,7 +17,7 @@ from ..grid import Grid
 
 @dataclass
 class Delivery:
-    refresh: torch.Tensor  # [B, N, N] bool: cells whose belief becomes the true map
+    cells: torch.Tensor | None  # [B, m] long: delivered cell ids, -1 for none; None = the whole map
     transmissions: torch.Tensor  # [B] long: sensors that transmitted this slot
     collided: torch.Tensor  # [B, G] bool: sensors that transmitted into a collision
     block: torch.Tensor  # [B] long: the delivered block, -1 if none (or the whole map)
@@ -36,7 +36,10 @@ class Channel(abc.ABC):
 
     @abc.abstractmethod
     def views(self, true_map: torch.Tensor) -> torch.Tensor:
-        """Each sensor's own view M̂_g [B, G, N, N] (UNKNOWN outside what it senses)."""
+        """Each sensor's own view M̂_g [B, G, N*N] (UNKNOWN outside what it senses); `true_map` is [B, N*N]."""
+
+    def block_cells(self, block: torch.Tensor, delivered: torch.Tensor) -> torch.Tensor:
+        return torch.where(delivered[:, None], self.grid.block_cells[block], -1)
 
     def _none(self, comm: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         return (torch.zeros(self.B, self.G, dtype=torch.bool, device=comm.device),

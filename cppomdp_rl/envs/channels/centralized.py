@@ -12,9 +12,8 @@ class Centralized(Channel):
 
     def deliver(self, actions, comm):
         block = actions[:, 0]
-        refresh = self.grid.blocks[block] & comm[:, None, None]
         collided, _ = self._none(comm)
-        return Delivery(refresh, comm.long(), collided, torch.where(comm, block, -1))
+        return Delivery(self.block_cells(block, comm), comm.long(), collided, torch.where(comm, block, -1))
 
     def views(self, true_map):
         return true_map[:, None]

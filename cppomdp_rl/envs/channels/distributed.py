@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import torch
 
-from ..grid import UNKNOWN
 from .base import Channel, Delivery
 
 
@@ -19,9 +18,9 @@ class Distributed(Channel):
         n_tx = talking.sum(-1)
         single = n_tx == 1
         block = talking.to(torch.uint8).argmax(-1)  # the lone transmitter where single
-        refresh = self.grid.blocks[block] & single[:, None, None]
         collided = talking & (n_tx >= 2)[:, None]
-        return Delivery(refresh, n_tx, collided, torch.where(single, block, -1))
+        return Delivery(self.block_cells(block, single), n_tx, collided, torch.where(single, block, -1))
 
     def views(self, true_map):
-        return torch.where(self.grid.blocks[None], true_map[:, None], UNKNOWN)
+        own = self.grid.blocks.flatten(1).to(torch.uint8)  # [G, N*N]; UNKNOWN is 0 outside
+        return true_map[:, None] * own[None]

@@ -11,10 +11,8 @@ class Oracle(Channel):
     name = "oracle"
 
     def deliver(self, actions, comm):
-        N = self.cfg.N
-        refresh = torch.ones(1, N, N, dtype=torch.bool, device=comm.device).expand(self.B, N, N)
         collided, block = self._none(comm)
-        return Delivery(refresh, torch.zeros_like(block), collided, block)
+        return Delivery(None, torch.zeros_like(block), collided, block)
 
     def views(self, true_map):
         return true_map[:, None]

@@ -33,7 +33,7 @@ class Scenario(abc.ABC):
 
     @abc.abstractmethod
     def true_map(self, robot_cell: torch.Tensor) -> torch.Tensor:
-        """The true map M [B, N, N] (uint8 cell codes) for the current task state."""
+        """The true map M [B, N*N] (uint8 cell codes, flat cell ids) for the current task state."""
 
     @abc.abstractmethod
     def progress(self, pos, attempted, action, vessel, entering) -> torch.Tensor:
@@ -57,12 +57,21 @@ class Scenario(abc.ABC):
         return {}
 
 
+# Points are [..., 2] (x, y). The helpers split coordinates before broadcasting: a broadcast over
+# a middle dimension with a trailing dimension of 2 takes PyTorch's slow path (10x on CPU).
+def sq_distance(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    dx, dy = a[..., 0] - b[..., 0], a[..., 1] - b[..., 1]
+    return dx * dx + dy * dy
+
+
 def closer(attempted: torch.Tensor, pos: torch.Tensor, goal: torch.Tensor) -> torch.Tensor:
-    """True where the attempted move reduces the Euclidean distance to `goal` (same shapes [..., 2])."""
-    d_new = ((attempted - goal) ** 2).sum(-1)
-    d_old = ((pos - goal) ** 2).sum(-1)
-    return d_new < d_old
+    """True where the attempted move reduces the Euclidean distance to `goal`."""
+    return sq_distance(attempted, goal) < sq_distance(pos, goal)
 
 
 def distance(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
-    return ((a - b).float() ** 2).sum(-1).sqrt()
+    return sq_distance(a, b).float().sqrt()
+
+
+def same_cell(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    return (a[..., 0] == b[..., 0]) & (a[..., 1] == b[..., 1])

@@ -21,23 +21,27 @@ class Debris(Scenario):
         self.wall_of_row = wall_of_row
         self.in_wall = wall_of_row[:N] >= 0  # [N]
         self.openings = torch.zeros(batch, 3, dtype=torch.long, device=self.device)  # z_j, column index
+        self.walls = torch.full((batch, cfg.N**2), FREE, dtype=torch.uint8, device=self.device)
+
+    def _set(self, rows, openings):
+        N = self.cfg.N
+        self.openings[rows] = openings
+        z_of_row = openings[:, self.wall_of_row[:N].clamp(min=0)]  # [n, N]
+        wall = self.in_wall[None, :, None] & (self.grid.xs[None] != z_of_row[:, :, None])
+        self.walls[rows] = (FREE + (OBSTACLE - FREE) * wall.to(torch.uint8)).flatten(1)
 
     def reset(self, rows, robot, generator):
-        self.openings[rows] = torch.randint(
-            self.cfg.N, (rows.numel(), 3), generator=generator, device=self.device
-        )
+        self._set(rows, torch.randint(self.cfg.N, (rows.numel(), 3), generator=generator, device=self.device))
 
     def drift(self, mask, generator):
-        self.openings = torch.where(mask[:, None], self.drifter(self.openings, generator), self.openings)
+        rows = mask.nonzero().squeeze(-1)
+        if rows.numel():
+            self._set(rows, self.drifter(self.openings[rows], generator))
 
     def true_map(self, robot_cell):
-        B, N = self.B, self.cfg.N
-        z_of_row = self.openings[:, self.wall_of_row[:N].clamp(min=0)]  # [B, N]
-        wall = self.in_wall[None, :, None] & (self.grid.xs[None] != z_of_row[:, :, None])
-        m = (FREE + (OBSTACLE - FREE) * wall.to(torch.uint8)).view(B, N * N)
         if self.cfg.robot_cell_stays_free:
-            m = m.scatter(1, robot_cell[:, None], FREE)
-        return m.view(B, N, N)
+            return self.walls.scatter(1, robot_cell[:, None], FREE)
+        return self.walls.clone()
 
     def progress(self, pos, attempted, action, vessel, entering):
         N = self.cfg.N

@@ -5,7 +5,7 @@ from __future__ import annotations
 import torch
 
 from ..grid import FREE, TARGET
-from .base import Scenario, closer, distance
+from .base import Scenario, closer, distance, same_cell
 
 
 class Muling(Scenario):
@@ -23,11 +23,14 @@ class Muling(Scenario):
         self.active[rows] = True
 
     def drift(self, mask, generator):
-        moved = self.drifter(self.targets, generator)  # each coordinate independently
-        self.targets = torch.where((mask[:, None] & self.active)[..., None], moved, self.targets)
+        rows = mask.nonzero().squeeze(-1)
+        if rows.numel():
+            t = self.targets[rows]
+            moved = self.drifter(t, generator)  # each coordinate independently
+            self.targets[rows] = torch.where(self.active[rows][..., None], moved, t)
 
     def visit(self, pos, mask):
-        here = (self.targets == pos[:, None, :]).all(-1)
+        here = same_cell(self.targets, pos[:, None])
         self.active = self.active & ~(here & mask[:, None])
 
     def complete(self):
@@ -39,7 +42,7 @@ class Muling(Scenario):
         values = torch.where(self.active, TARGET, FREE).to(torch.uint8)
         m = torch.full((B, N * N), FREE, dtype=torch.uint8, device=self.device)
         # amax, not a plain scatter: two targets may share a cell, one visited, one not.
-        return m.scatter_reduce(1, cells, values, reduce="amax").view(B, N, N)
+        return m.scatter_reduce(1, cells, values, reduce="amax")
 
     def progress(self, pos, attempted, action, vessel, entering):
         t, act = self.targets, self.active

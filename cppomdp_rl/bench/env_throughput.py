@@ -1,0 +1,86 @@
+"""Env throughput benchmark: robot-slots per second through `EnvBase.step`, observations included.
+
+For each channel and B in --sizes, random actions are stepped with `step_and_maybe_reset` (what a
+collector calls). In the same run, the same dynamics run as a plain per-environment Python loop
+(B single-grid envs stepped one after another) and the ratio is reported. Writes JSON.
+
+    python -m cppomdp_rl.bench.env_throughput --out bench_results/env_throughput.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import time
+from pathlib import Path
+
+import torch
+
+from ..envs import CPPOMDPEnv
+
+
+def batched_rate(task: str, channel: str, B: int, seconds: float, device: str) -> float:
+    env = CPPOMDPEnv(task=task, channel=channel, num_envs=B, device=device, seed=0)
+    td = env.reset()
+    actions = [env.full_action_spec.rand() for _ in range(8)]
+    steps, t0 = 0, None
+    while True:
+        td.update(actions[steps % 8])
+        _, td = env.step_and_maybe_reset(td)
+        steps += 1
+        if steps == 5:  # warm-up
+            if device.startswith("cuda"):
+                torch.cuda.synchronize()
+            t0, steps0 = time.perf_counter(), steps
+        if t0 is not None and time.perf_counter() - t0 > seconds:
+            break
+    if device.startswith("cuda"):
+        torch.cuda.synchronize()
+    return B * (steps - steps0) / (time.perf_counter() - t0)
+
+
+def loop_rate(task: str, channel: str, B: int, seconds: float) -> float:
+    """The per-environment baseline: B separate one-grid envs, stepped in a Python loop."""
+    n = min(B, 64)  # the per-env cost does not depend on B; 64 envs measure it
+    envs = [CPPOMDPEnv(task=task, channel=channel, num_envs=1, seed=i) for i in range(n)]
+    tds = [e.reset() for e in envs]
+    slots, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        for i, e in enumerate(envs):
+            tds[i].update(e.full_action_spec.rand())
+            _, tds[i] = e.step_and_maybe_reset(tds[i])
+        slots += n
+    return slots / (time.perf_counter() - t0)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sizes", default="1,64,1024,4096")
+    ap.add_argument("--channels", default="centralized,distributed,oracle")
+    ap.add_argument("--task", default="muling")
+    ap.add_argument("--seconds", type=float, default=2.0)
+    ap.add_argument("--device", default="cpu")
+    ap.add_argument("--out", default="bench_results/env_throughput.json")
+    a = ap.parse_args(argv)
+    sizes = [int(s) for s in a.sizes.split(",")]
+    rows = []
+    for channel in a.channels.split(","):
+        loop = loop_rate(a.task, channel, max(sizes), a.seconds)
+        for B in sizes:
+            rate = batched_rate(a.task, channel, B, a.seconds, a.device)
+            rows.append({"task": a.task, "channel": channel, "B": B, "robot_slots_per_s": rate,
+                         "loop_robot_slots_per_s": loop, "speedup_vs_loop": rate / loop})
+            print(f"{channel:12s} B={B:5d}  {rate:12,.0f} slots/s   loop {loop:9,.0f}   x{rate / loop:7.1f}", flush=True)
+    result = {
+        "benchmark": "env_throughput", "device": a.device, "machine": platform.processor() or platform.machine(),
+        "cpus": os.cpu_count(), "torch_threads": torch.get_num_threads(), "torch": torch.__version__, "rows": rows,
+    }
+    Path(a.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(a.out).write_text(json.dumps(result, indent=2))
+    print(f"wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()

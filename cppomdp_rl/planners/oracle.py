@@ -1,0 +1,101 @@
+"""The oracle planner: a robot that knows the true map every slot and re-plans a shortest path.
+
+It reads the simulator's state (privileged information no learned robot has) and, every slot,
+computes BFS distance fields on the current map — batched over grids and goals — then takes the
+move that descends the field toward its next goal. For data muling the next goal is the first node
+of the shorter visiting order. Openings and targets that will drift are not anticipated: this is
+the floor of what perfect current knowledge buys, not of what is possible.
+"""
+
+from __future__ import annotations
+
+import torch
+import torch.nn.functional as F
+from tensordict import TensorDictBase
+from tensordict.nn import TensorDictModuleBase
+
+from ..envs.cppomdp_env import CPPOMDPEnv
+from ..envs.grid import OBSTACLE
+
+FAR = 10_000
+
+
+def distance_fields(free: torch.Tensor, goals: torch.Tensor) -> torch.Tensor:
+    """Shortest 4-neighbour path lengths [B, N, N] to the goal cell ids [B] over `free` [B, N, N]."""
+    B, N, _ = free.shape
+    dist = torch.full((B, N * N), FAR, dtype=torch.long, device=free.device)
+    dist = dist.scatter(1, goals[:, None], 0).view(B, N, N)
+    for _ in range(N * N):
+        p = F.pad(dist, (1, 1, 1, 1), value=FAR)
+        nb = torch.stack([p[:, 1:-1, 2:], p[:, 1:-1, :-2], p[:, 2:, 1:-1], p[:, :-2, 1:-1]]).amin(0) + 1
+        new = torch.where(free, torch.minimum(dist, nb), dist)
+        if torch.equal(new, dist):
+            break
+        dist = new
+    return dist
+
+
+class OraclePlanner(TensorDictModuleBase):
+    in_keys = [("robot", "observation")]
+    out_keys = [("robot", "action")]
+
+    def __init__(self, env: CPPOMDPEnv):
+        super().__init__()
+        self.env = env
+
+    def goals(self) -> torch.Tensor:
+        """[B, 1 + T] cell ids: the vessel, then the targets (all points a plan may route through)."""
+        env = self.env
+        pts = [env.vessel[:, None]]
+        if env.cfg.task == "muling":
+            pts.append(env.scenario.targets)
+        return env.grid.cell_id(torch.cat(pts, 1))
+
+    def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
+        env, grid = self.env, self.env.grid
+        B, N = env.B, env.cfg.N
+        goals = self.goals()
+        n_goals = goals.shape[1]
+        free = (env.map.view(B, N, N) != OBSTACLE).repeat(n_goals, 1, 1)
+        fields = distance_fields(free, goals.T.reshape(-1)).view(n_goals, B, N * N)
+        here = grid.cell_id(env.pos)
+        goal = fields[0]  # vessel field
+        if env.cfg.task == "muling":
+            active = env.scenario.active
+            at = lambda f, cell: f.gather(1, cell[:, None]).squeeze(1)  # noqa: E731
+            t_cells = goals[:, 1:]
+            first = torch.zeros(B, dtype=torch.long, device=env.device)
+            if active.shape[1] == 2:
+                # tour cost via t0 then t1, and via t1 then t0
+                c01 = at(fields[1], here) + at(fields[2], t_cells[:, 0]) + at(fields[0], t_cells[:, 1])
+                c10 = at(fields[2], here) + at(fields[1], t_cells[:, 1]) + at(fields[0], t_cells[:, 0])
+                first = torch.where(active.all(-1), (c10 < c01).long(), active[:, 1].long())
+            target_field = torch.stack(list(fields[1:]), 1).gather(
+                1, first[:, None, None].expand(B, 1, N * N)
+            ).squeeze(1)
+            goal = torch.where(active.any(-1)[:, None], target_field, goal)
+        nxt = env.pos[:, None, :] + grid.moves[None]  # [B, 4, 2]
+        inside = grid.inside(nxt)
+        cost = goal.gather(1, grid.cell_id(nxt.clamp(0, N - 1)))
+        cost = torch.where(inside, cost, FAR + 1)
+        tensordict.set(("robot", "action"), cost.argmin(-1))  # first minimum: fixed tie-break order
+        return tensordict
+
+
+class RandomRobot(TensorDictModuleBase):
+    """Uniformly random moves: the no-skill reference."""
+
+    in_keys = [("robot", "observation")]
+    out_keys = [("robot", "action")]
+
+    def __init__(self, seed: int = 0):
+        super().__init__()
+        self.seed, self.generator = seed, None
+
+    def forward(self, tensordict):
+        obs = tensordict.get(("robot", "observation"))
+        if self.generator is None or self.generator.device != obs.device:
+            self.generator = torch.Generator(device=obs.device)
+            self.generator.manual_seed(self.seed)
+        tensordict.set(("robot", "action"), torch.randint(4, obs.shape[:1], generator=self.generator, device=obs.device))
+        return tensordict

@@ -1,0 +1,76 @@
+"""Senders that need no learning: TensorDict modules writing ("sensors", "action").
+
+They read only what a sensor observes (its observation, and the slot index for schedules), so a
+learned sender and a heuristic one are interchangeable in a policy. A `BlockChooser` picks one
+block per grid; on the distributed channel that choice becomes "only buoy g transmits", a perfectly
+coordinated schedule, so every centralized heuristic also runs on DJCC without collisions.
+"""
+
+from __future__ import annotations
+
+import torch
+from tensordict import TensorDictBase
+from tensordict.nn import TensorDictModuleBase
+
+from ..envs.config import EnvConfig
+from ..envs.grid import Grid
+
+OBS, ACTION, SLOT = ("sensors", "observation"), ("sensors", "action"), "slot"
+
+
+class Sender(TensorDictModuleBase):
+    in_keys = [OBS, SLOT]
+    out_keys = [ACTION]
+
+    def __init__(self, cfg: EnvConfig, seed: int = 0):
+        super().__init__()
+        self.cfg = cfg
+        self.generator: torch.Generator | None = None
+        self.seed = seed
+
+    def rng(self, device: torch.device) -> torch.Generator:
+        if self.generator is None or self.generator.device != device:
+            self.generator = torch.Generator(device=device)
+            self.generator.manual_seed(self.seed)
+        return self.generator
+
+    def act(self, obs: torch.Tensor, slot: torch.Tensor) -> torch.Tensor:
+        """[B, G] long actions from observations [B, G, 5, N, N] and slots [B, 1]."""
+        raise NotImplementedError
+
+    def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
+        obs = tensordict.get(OBS)
+        tensordict.set(ACTION, self.act(obs, tensordict.get(SLOT)))
+        return tensordict
+
+
+class BlockChooser(Sender):
+    """Chooses one block per grid; formats it for the configured channel."""
+
+    def __init__(self, cfg: EnvConfig, seed: int = 0):
+        super().__init__(cfg, seed)
+        if cfg.channel == "oracle":
+            raise ValueError(f"strategy sender needs a bandwidth-limited channel, got env.channel={cfg.channel!r}")
+        self._grid = None
+
+    def grid(self, device) -> Grid:
+        if self._grid is None or self._grid.device != device:
+            self._grid = Grid(self.cfg.N, self.cfg.blocks_per_side, self.cfg.v_l, device)
+        return self._grid
+
+    def choose(self, robot_obs: torch.Tensor, slot: torch.Tensor) -> torch.Tensor:
+        """[B] block index from the robot's 4 channels [B, 4, N, N]."""
+        raise NotImplementedError
+
+    def act(self, obs, slot):
+        block = self.choose(obs[:, 0, :4], slot.reshape(-1))
+        if self.cfg.channel == "centralized":
+            return block[:, None]
+        return torch.nn.functional.one_hot(block, self.cfg.G)  # the chosen buoy alone transmits
+
+
+def robot_xy(robot_obs: torch.Tensor) -> torch.Tensor:
+    """[B, 2] (x, y) of the robot from its one-hot observation channel."""
+    N = robot_obs.shape[-1]
+    cell = robot_obs[:, 2].reshape(robot_obs.shape[0], -1).argmax(-1)
+    return torch.stack([cell % N, cell // N], -1)

@@ -75,7 +75,7 @@ class EnvConfig:
             f"an integer >= {2 * self.blocks_per_side} divisible by blocks_per_side={self.blocks_per_side}",
         )
         if self.task == "debris":
-            need(self.N >= 6, "N", "an integer >= 6 for the debris task (three two-row walls)")
+            need(self.N >= 8, "N", "an integer >= 8 for the debris task (three disjoint two-row walls)")
         need(isinstance(self.K, int) and self.K >= 1, "K", "an integer >= 1")
         need(isinstance(self.K_p, int) and 1 <= self.K_p <= self.K, "K_p", f"an integer in [1, K={self.K}]")
         if self.channel == "distributed":

@@ -150,15 +150,17 @@ class CPPOMDPEnv(EnvBase):
     def _set_seed(self, seed: int | None):
         self.rng.manual_seed(0 if seed is None else int(seed))
 
-    def _sense_and_receive(self, delivered: torch.Tensor | None, rows: torch.Tensor | None = None):
+    def _sense_and_receive(self, delivered: torch.Tensor | None, rows: torch.Tensor | None = None,
+                           live: torch.Tensor | None = None):
         """Belief/AoI at the new slot: the FOV and the delivered cells become the true map, AoI 0.
 
         `delivered` [B, m] cell ids (-1: none) or None for the whole map; `rows` limits the update
-        (at reset, where AoI must not grow).
+        (at reset, where AoI must not grow); `live` [B] limits the ageing (done rows stay frozen).
         """
         here = self.grid.cell_id(self.pos)
         if rows is None:
-            self.aoi = self.aoi.clamp(max=self.cfg.aoi_max - 1) + 1
+            aged = self.aoi.clamp(max=self.cfg.aoi_max - 1) + 1
+            self.aoi = aged if live is None else torch.where(live[:, None], aged, self.aoi)
         if delivered is None:  # the oracle channel: M̂ = M, Δ = 0
             sel = torch.ones_like(here, dtype=torch.bool) if rows is None else rows
             self.belief = torch.where(sel[:, None], self.map, self.belief)
@@ -237,7 +239,7 @@ class CPPOMDPEnv(EnvBase):
 
         # 3. The channel, then the robot's own sensing.
         d = self.channel.deliver(sensor_action, comm)
-        self._sense_and_receive(d.cells)
+        self._sense_and_receive(d.cells, live=live)
 
         # 4. Sensor reward shares and episode counters.
         self.window_collided = torch.where(comm[:, None], d.collided, self.window_collided)

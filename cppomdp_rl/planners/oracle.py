@@ -27,7 +27,8 @@ def distance_fields(free: torch.Tensor, goals: torch.Tensor) -> torch.Tensor:
     dist = dist.scatter(1, goals[:, None], 0).view(B, N, N)
     for _ in range(N * N):
         p = F.pad(dist, (1, 1, 1, 1), value=FAR)
-        nb = torch.stack([p[:, 1:-1, 2:], p[:, 1:-1, :-2], p[:, 2:, 1:-1], p[:, :-2, 1:-1]]).amin(0) + 1
+        # chained minimum: amin over a stacked leading dim is ~100x slower on CPU
+        nb = torch.minimum(torch.minimum(p[:, 1:-1, 2:], p[:, 1:-1, :-2]), torch.minimum(p[:, 2:, 1:-1], p[:, :-2, 1:-1])) + 1
         new = torch.where(free, torch.minimum(dist, nb), dist)
         if torch.equal(new, dist):
             break

@@ -1,0 +1,27 @@
+# Entry point of `python -m cppomdp_rl`. Pick an experiment (+experiment=djcc_muling) or the
+# groups one by one (scenario=debris strategy=cc budget=smoke); override any key (env.K_p=3).
+defaults:
+  - train_schema          # the typed schema (cppomdp_rl/config.py)
+  - scenario: muling
+  - strategy: cjcc
+  - budget: fast
+  - learner@robot: dqn
+  - learner@sensors: dqn
+  - override hydra/job_logging: stdout
+  - _self_
+
+experiment: ${strategy.name}_${env.task}
+seed: 0
+device: cpu
+env:
+  channel: ${strategy.channel}
+
+hydra:
+  output_subdir: null     # the run writes its own validated config.yaml
+  run:
+    dir: outputs/${experiment}/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: multirun/${experiment}/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}
+  job:
+    chdir: false

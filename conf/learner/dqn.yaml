@@ -1,0 +1,20 @@
+# Mirrors cppomdp_rl/learners/dqn.py:DQNConfig. Used for both groups: robot.* and sensors.*.
+network: table1
+share_params: false
+lr: 5.0e-4
+gamma: 0.95
+double_dqn: false
+loss_function: l2
+batch_size: 128
+buffer_size: 50000
+updates_per_batch: 8
+warmup: 1000
+target_update: soft
+tau: 0.01
+hard_update_period: 500
+eps_init: 0.9
+eps_end: 0.1
+eps_fraction: 1.0
+max_grad_norm: 10.0
+reset_between_rounds: false
+clear_buffer_each_phase: true

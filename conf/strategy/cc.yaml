@@ -1,0 +1,5 @@
+# CC benchmark (networked control): the block closest to the robot; only the robot learns.
+name: cc
+channel: centralized
+learn_sensors: false
+sender: closest

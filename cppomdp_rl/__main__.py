@@ -1,0 +1,48 @@
+"""`python -m cppomdp_rl +experiment=djcc_muling [key=value ...]`: train, evaluate, report."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+from .config import register_configs, to_dataclass
+
+register_configs()
+
+
+@hydra.main(version_base="1.3", config_path="../conf", config_name="config")
+def main(cfg: DictConfig) -> float:
+    from .learners.dqn import NonFiniteLoss
+    from .training.checkpoint import CheckpointError
+    from .training.run import run_experiment
+    from .training.trainer import Interrupted
+
+    try:
+        train_cfg = to_dataclass(cfg)  # range checks: before anything is written
+        run_dir = Path(HydraConfig.get().runtime.output_dir)
+        result = run_experiment(train_cfg, run_dir)
+    except (ValueError, CheckpointError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        sys.exit(2)
+    except NonFiniteLoss as e:
+        print(f"error: training diverged: {e}. The last good checkpoint is kept.", file=sys.stderr)
+        sys.exit(1)
+    except Interrupted as e:
+        print(f"interrupted: {e}\nresume with: python -m cppomdp_rl resume={run_dir if not train_cfg.resume else train_cfg.resume}",
+              file=sys.stderr)
+        sys.exit(130)
+    out = Path(train_cfg.resume or run_dir)
+    ev = result["evaluation"]
+    print(f"\n{result['experiment']}: N_step median {ev['n_step_p50']:.0f} (mean {ev['n_step_mean']:.1f}), "
+          f"success {ev['success_rate']:.1%}; oracle planner median {result['oracle_planner']['n_step_p50']:.0f}")
+    print(f"results:     {out / 'results.json'}\nfigures:     {out / 'figures'}\n"
+          f"checkpoints: {out / 'checkpoints'}\ndashboards:  tensorboard --logdir {out / 'tensorboard'}")
+    return ev["n_step_mean"]
+
+
+if __name__ == "__main__":
+    main()

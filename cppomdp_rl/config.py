@@ -1,0 +1,108 @@
+"""Typed configuration of a training run, registered in Hydra's ConfigStore.
+
+The schema makes Hydra reject a misspelt key or a wrongly typed value at start-up; `validate`
+then checks ranges and cross-field rules and raises a `ValueError` naming the key, before the run
+writes anything. conf/ holds the yaml files that fill this schema: scenario/, strategy/, budget/,
+learner/ and experiment/.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+from typing import Optional
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import OmegaConf
+
+from .envs.config import EnvConfig
+from .learners.dqn import DQNConfig
+from .senders import SENDERS
+
+STRATEGIES = ("cjcc", "djcc", "cc", "rc", "oc")
+
+
+@dataclass
+class StrategyConfig:
+    name: str = "cjcc"
+    channel: str = "centralized"
+    learn_sensors: bool = True  # JCC: sensors are DQN agents; NC benchmarks: a fixed sender
+    sender: str = "closest"  # the predetermined sender (round 1 of JCC, or the NC benchmark's)
+    aloha_p: Optional[float] = None  # ALOHA transmit probability; None means 1/G
+
+
+@dataclass
+class BudgetConfig:
+    name: str = "fast"
+    robot_episodes: int = 6_000  # N_train^l per robot phase
+    sensor_episodes: int = 3_000  # N_train^g per sensor phase
+    n_rounds: int = 2  # N_round
+    n_test: int = 2_000  # N_test greedy test episodes
+    num_envs: int = 64  # grids stepped together by the collector
+    frames_per_env: int = 16  # collector batch = num_envs × frames_per_env steps
+    checkpoint_every: int = 2_000  # episodes between checkpoints within a phase
+    eval_envs: int = 500  # grids used by the evaluation
+
+
+@dataclass
+class TrainConfig:
+    experiment: str = "cjcc_muling"
+    seed: int = 0
+    device: str = "cpu"
+    env: EnvConfig = field(default_factory=EnvConfig)
+    strategy: StrategyConfig = field(default_factory=StrategyConfig)
+    budget: BudgetConfig = field(default_factory=BudgetConfig)
+    robot: DQNConfig = field(default_factory=DQNConfig)
+    sensors: DQNConfig = field(default_factory=DQNConfig)
+    resume: Optional[str] = None  # a run directory to continue from its last checkpoint
+    progress: bool = True  # console progress bar
+    figures: bool = True
+    threads: int = 0  # torch intra-op threads; 0 keeps torch's default
+
+
+def register_configs() -> None:
+    cs = ConfigStore.instance()
+    cs.store(name="train_schema", node=TrainConfig)
+
+
+def to_dataclass(cfg) -> TrainConfig:
+    """OmegaConf (Hydra) config → validated `TrainConfig`."""
+    obj = OmegaConf.to_object(cfg) if not isinstance(cfg, TrainConfig) else cfg
+    return validate(obj)
+
+
+def validate(cfg: TrainConfig) -> TrainConfig:
+    def need(ok, key, value, allowed):
+        if not ok:
+            raise ValueError(f"{key}={value!r} is invalid: must be {allowed}")
+
+    s, b = cfg.strategy, cfg.budget
+    need(s.name in STRATEGIES, "strategy.name", s.name, f"one of {STRATEGIES}")
+    need(s.sender in SENDERS, "strategy.sender", s.sender, f"one of {sorted(SENDERS)}")
+    if s.aloha_p is not None:
+        need(0 <= s.aloha_p <= 1, "strategy.aloha_p", s.aloha_p, "in [0, 1] or null")
+    if s.learn_sensors:
+        need(cfg.env.channel != "oracle", "strategy.learn_sensors", s.learn_sensors,
+             "false with env.channel='oracle' (nothing to learn)")
+    cfg.env.validate()
+    cfg.robot.validate("robot")
+    cfg.sensors.validate("sensors")
+    for key in ("robot_episodes", "n_test", "num_envs", "frames_per_env", "checkpoint_every", "eval_envs"):
+        need(getattr(b, key) >= 1, f"budget.{key}", getattr(b, key), ">= 1")
+    need(b.sensor_episodes >= 0, "budget.sensor_episodes", b.sensor_episodes, ">= 0")
+    need(b.n_rounds >= 1, "budget.n_rounds", b.n_rounds, ">= 1")
+    need(cfg.device == "cpu" or cfg.device.startswith("cuda"), "device", cfg.device, "'cpu' or 'cuda[:i]'")
+    need(cfg.threads >= 0, "threads", cfg.threads, ">= 0")
+    return cfg
+
+
+def flat_dict(cfg: TrainConfig) -> dict:
+    """Flattened `section.key` → value, for TensorBoard hparams and the multirun report."""
+    out = {}
+    for f in fields(cfg):
+        v = getattr(cfg, f.name)
+        if hasattr(v, "__dataclass_fields__"):
+            for g in fields(v):
+                out[f"{f.name}.{g.name}"] = getattr(v, g.name)
+        else:
+            out[f.name] = v
+    return out

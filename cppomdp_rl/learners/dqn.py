@@ -1,0 +1,217 @@
+"""Independent DQN for one agent group (the robot, or the sensors), from TorchRL parts.
+
+Each group owns: a Q-network (networks.py), a greedy `QValueModule` policy and an `EGreedyModule`
+for exploration, a `DQNLoss` with a TD(0) estimator (γ), a `SoftUpdate`/`HardUpdate` target
+updater, Adam, and a `TensorDictReplayBuffer` on `LazyTensorStorage`. Groups with several agents
+(the DJCC buoys) learn independently: each buoy has its own Q-values, TD target and reward.
+The config dataclass below is mirrored by conf/learner/dqn.yaml.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import torch
+from tensordict import TensorDict, TensorDictBase
+from tensordict.nn import TensorDictModule, TensorDictSequential
+from torchrl.data import Categorical, LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.modules import EGreedyModule, QValueModule
+from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate, ValueEstimators
+
+from ..envs.config import EnvConfig
+from .networks import ARCHITECTURES, SensorQNet, robot_qnet
+
+GROUPS = ("robot", "sensors")
+
+
+@dataclass
+class DQNConfig:
+    network: str = "table1"  # "table1" (SPEC) or "text" (4 conv + 2 linear)
+    share_params: bool = False  # sensors only: one network for all buoys, with an agent-id input
+    lr: float = 1e-5  # Table II's ζ
+    gamma: float = 0.95  # Table II's λ; for the sensors, per decision (K_p slots)
+    double_dqn: bool = False
+    loss_function: str = "l2"  # "l2" | "smooth_l1" | "l1"
+    batch_size: int = 128
+    buffer_size: int = 50_000  # transitions
+    updates_per_batch: int = 8  # gradient steps per collected batch
+    warmup: int = 1_000  # transitions in the buffer before the first gradient step
+    target_update: str = "soft"  # "soft" | "hard"
+    tau: float = 0.01  # soft update rate
+    hard_update_period: int = 500  # gradient steps between hard copies
+    eps_init: float = 0.9
+    eps_end: float = 0.1
+    eps_fraction: float = 1.0  # fraction of each phase over which ε anneals
+    max_grad_norm: float = 10.0
+    reset_between_rounds: bool = False  # the paper's curves reset the networks every round
+    clear_buffer_each_phase: bool = True  # the other group changed: old transitions are stale
+
+    def validate(self, name: str) -> "DQNConfig":
+        def need(ok, key, allowed):
+            if not ok:
+                raise ValueError(f"{name}.{key}={getattr(self, key)!r} is invalid: must be {allowed}")
+
+        need(self.network in ARCHITECTURES, "network", f"one of {ARCHITECTURES}")
+        need(self.lr > 0, "lr", "> 0")
+        need(0 <= self.gamma <= 1, "gamma", "in [0, 1]")
+        need(self.loss_function in ("l2", "smooth_l1", "l1"), "loss_function", "'l2', 'smooth_l1' or 'l1'")
+        need(self.batch_size >= 1, "batch_size", ">= 1")
+        need(self.buffer_size >= self.batch_size, "buffer_size", f">= batch_size={self.batch_size}")
+        need(self.updates_per_batch >= 0, "updates_per_batch", ">= 0")
+        need(self.warmup >= 0, "warmup", ">= 0")
+        need(self.target_update in ("soft", "hard"), "target_update", "'soft' or 'hard'")
+        need(0 < self.tau <= 1, "tau", "in (0, 1]")
+        need(self.hard_update_period >= 1, "hard_update_period", ">= 1")
+        need(0 <= self.eps_end <= self.eps_init <= 1, "eps_init", f"in [eps_end={self.eps_end}, 1]")
+        need(0 < self.eps_fraction <= 1, "eps_fraction", "in (0, 1]")
+        need(self.max_grad_norm > 0, "max_grad_norm", "> 0")
+        return self
+
+
+class NonFiniteLoss(RuntimeError):
+    pass
+
+
+class DQNLearner:
+    """The learning machinery of one group; `explore` acts ε-greedily, `greedy` acts greedily."""
+
+    def __init__(self, group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.device | str = "cpu"):
+        if group not in GROUPS:
+            raise ValueError(f"group={group!r} is unknown: choose one of {GROUPS}")
+        self.group, self.cfg, self.env_cfg, self.device = group, cfg, env_cfg, torch.device(device)
+        if group == "robot":
+            n_actions, self.shape = 4, ()
+        else:
+            n_actions, self.shape = env_cfg.sensor_actions, (env_cfg.n_sensors,)
+        self.n_actions = n_actions
+        self.spec = Categorical(n_actions, shape=self.shape, device=self.device)
+        self.keys = {k: (group, k) for k in ("observation", "action", "action_value", "chosen_action_value", "reward", "done", "terminated")}
+        self._build()
+
+    # ------------------------------------------------------------------ construction
+    def _net(self) -> torch.nn.Module:
+        c, e = self.cfg, self.env_cfg
+        if self.group == "robot":
+            return robot_qnet(c.network, 4, e.aoi_max)
+        return SensorQNet(c.network, e.n_sensors, self.n_actions, e.aoi_max, share_params=c.share_params)
+
+    def _build(self):
+        c, k = self.cfg, self.keys
+        qnet = TensorDictModule(self._net(), in_keys=[k["observation"]], out_keys=[k["action_value"]]).to(self.device)
+        qvalue = QValueModule(
+            action_space="categorical", action_value_key=k["action_value"],
+            out_keys=[k["action"], k["action_value"], k["chosen_action_value"]],
+        )
+        self.greedy = TensorDictSequential(qnet, qvalue)
+        anneal_never = 1  # ε is set from the phase's progress by `set_progress`, not stepped
+        self.egreedy = EGreedyModule(self.spec, eps_init=float(c.eps_init), eps_end=float(c.eps_end),
+                                     annealing_num_steps=anneal_never, action_key=k["action"], device=self.device)
+        self.egreedy.eps.fill_(c.eps_init)
+        self.explore = TensorDictSequential(self.greedy, self.egreedy)
+        self.loss = DQNLoss(self.greedy, action_space="categorical", delay_value=True, double_dqn=c.double_dqn,
+                            loss_function=c.loss_function)
+        self.loss.set_keys(action_value=k["action_value"], action=k["action"], value=k["chosen_action_value"],
+                           reward=k["reward"], done=k["done"], terminated=k["terminated"])
+        self.loss.make_value_estimator(ValueEstimators.TD0, gamma=c.gamma)
+        if c.target_update == "soft":
+            self.updater = SoftUpdate(self.loss, tau=c.tau)
+        else:
+            self.updater = HardUpdate(self.loss, value_network_update_interval=c.hard_update_period)
+        self.optim = torch.optim.Adam(self.loss.parameters(), lr=c.lr)
+        self.buffer = TensorDictReplayBuffer(
+            storage=LazyTensorStorage(c.buffer_size, device=self.device), batch_size=c.batch_size
+        )
+        self.grad_steps = 0
+
+    def reset_parameters(self):
+        """Fresh networks, optimizer and buffer (the paper's reset between rounds)."""
+        self._build()
+
+    # ------------------------------------------------------------------ exploration
+    def set_progress(self, fraction: float) -> float:
+        c = self.cfg
+        f = min(1.0, fraction / c.eps_fraction)
+        eps = c.eps_init + (c.eps_end - c.eps_init) * f
+        self.egreedy.eps.fill_(eps)
+        return eps
+
+    @property
+    def eps(self) -> float:
+        return float(self.egreedy.eps)
+
+    # ------------------------------------------------------------------ data and updates
+    def transitions(self, batch: TensorDictBase) -> TensorDictBase:
+        """The group's (o, a, r, o', done, terminated) from a collected batch, flattened."""
+        k = self.keys
+        g = self.group
+        out = TensorDict(
+            {
+                k["observation"]: batch.get(k["observation"]),
+                k["action"]: batch.get(k["action"]),
+                ("next", g, "observation"): batch.get(("next", g, "observation")),
+                ("next", g, "reward"): batch.get(("next", g, "reward")),
+            },
+            batch_size=batch.batch_size,
+        )
+        reward_shape = out.get(("next", g, "reward")).shape
+        for flag in ("done", "terminated"):
+            out.set(("next", g, flag), batch.get(("next", flag)).unsqueeze(-2).expand(reward_shape)
+                    if len(self.shape) else batch.get(("next", flag)))
+        return out.reshape(-1)
+
+    def add(self, batch: TensorDictBase) -> int:
+        data = self.transitions(batch).to(self.device)
+        self.buffer.extend(data)
+        return data.numel()
+
+    def update(self) -> float | None:
+        """`updates_per_batch` gradient steps; the mean loss, or None while warming up."""
+        c = self.cfg
+        if len(self.buffer) < max(c.warmup, c.batch_size) or c.updates_per_batch == 0:
+            return None
+        total = 0.0
+        params = list(self.loss.value_network_params.values(True, True))
+        for _ in range(c.updates_per_batch):
+            sample = self.buffer.sample()
+            loss = self.loss(sample)["loss"]
+            if not torch.isfinite(loss):
+                raise NonFiniteLoss(f"{self.group} DQN loss is {loss.item()} at gradient step {self.grad_steps}")
+            self.optim.zero_grad(set_to_none=True)
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(params, c.max_grad_norm)
+            self.optim.step()
+            self.updater.step()
+            self.grad_steps += 1
+            total += loss.item()
+        return total / c.updates_per_batch
+
+    # ------------------------------------------------------------------ state
+    def state_dict(self, with_buffer: bool = True) -> dict:
+        state = {
+            "loss": self.loss.state_dict(), "optim": self.optim.state_dict(), "eps": self.eps,
+            "grad_steps": self.grad_steps, "updater_counter": getattr(self.updater, "counter", 0),
+        }
+        if with_buffer:
+            state["buffer"] = self.buffer.state_dict()
+        return state
+
+    def load_state_dict(self, state: dict):
+        self.loss.load_state_dict(state["loss"])
+        self.optim.load_state_dict(state["optim"])
+        self.egreedy.eps.fill_(state["eps"])
+        self.grad_steps = state["grad_steps"]
+        if hasattr(self.updater, "counter"):
+            self.updater.counter = state["updater_counter"]
+        if "buffer" in state:
+            self.buffer.load_state_dict(state["buffer"])
+
+    def policy_state_dict(self) -> dict:
+        return self.greedy.state_dict()
+
+
+def n_params(module: torch.nn.Module) -> int:
+    return sum(p.numel() for p in module.parameters())
+
+
+__all__ = ["DQNConfig", "DQNLearner", "NonFiniteLoss", "math"]

@@ -1,0 +1,84 @@
+"""Q-networks of Sec. IV-B and Table I, built from TorchRL's ConvNet / MultiAgentConvNet / MLP.
+
+`table1` (the default, SPEC): conv 3×3 s1 → 64, conv 3×3 s4 → 64, conv 3×3 s4 → 64 (padding 1:
+12×12 → 12×12 → 3×3 → 1×1), ReLU, linear 64 → |A|. `text` is the text's "four convolutional
+layers followed by two fully connected layers": conv 3×3 s1,s1,s2,s2 → 64 (12 → 12 → 12 → 6 → 3),
+linear 576 → 64, ReLU, linear 64 → |A|.
+
+Observations arrive as uint8; `ObsScale` turns them into floats in [0, 1] per channel (belief /3,
+AoI / its cap, one-hots as they are), so replay storage stays compact.
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+from torchrl.modules import MLP, ConvNet, MultiAgentConvNet, MultiAgentMLP
+
+ARCHITECTURES = ("table1", "text")
+
+
+class ObsScale(nn.Module):
+    def __init__(self, scales: list[float]):
+        super().__init__()
+        self.register_buffer("scale", torch.tensor(scales, dtype=torch.float32)[:, None, None])
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        return obs.float() * self.scale
+
+
+def _conv_kwargs(arch: str, in_ch: int) -> tuple[dict, int]:
+    if arch == "table1":
+        return dict(in_features=in_ch, num_cells=[64, 64, 64], kernel_sizes=3, strides=[1, 4, 4], paddings=1,
+                    activation_class=nn.ReLU), 64
+    if arch == "text":
+        return dict(in_features=in_ch, num_cells=[64, 64, 64, 64], kernel_sizes=3, strides=[1, 1, 2, 2],
+                    paddings=1, activation_class=nn.ReLU), 64 * 9
+    raise ValueError(f"network={arch!r} is unknown: choose one of {ARCHITECTURES}")
+
+
+def _head_cells(arch: str) -> list[int]:
+    return [] if arch == "table1" else [64]
+
+
+def channel_scales(in_ch: int, aoi_max: int) -> list[float]:
+    return [1 / 3, 1 / aoi_max, 1.0, 1.0, 1 / 3][:in_ch]
+
+
+def robot_qnet(arch: str, n_actions: int, aoi_max: int) -> nn.Module:
+    """[*, 4, N, N] uint8 → [*, n_actions] Q-values."""
+    conv, flat = _conv_kwargs(arch, 4)
+    return nn.Sequential(
+        ObsScale(channel_scales(4, aoi_max)),
+        ConvNet(**conv),
+        MLP(in_features=flat, out_features=n_actions, num_cells=_head_cells(arch), activation_class=nn.ReLU),
+    )
+
+
+class SensorQNet(nn.Module):
+    """[*, G, 5, N, N] uint8 → [*, G, n_actions]: one network per sensor, evaluated in one call.
+
+    TorchRL's multi-agent nets vmap over the G agents' stacked parameters (share_params=False), so
+    the nine buoys of DJCC run as one batched forward. With share_params=True they share weights
+    and a one-hot agent id is appended to the features so that each buoy can still specialise.
+    """
+
+    def __init__(self, arch: str, n_agents: int, n_actions: int, aoi_max: int, share_params: bool = False):
+        super().__init__()
+        conv, flat = _conv_kwargs(arch, 5)
+        conv.pop("in_features")
+        self.scale = ObsScale(channel_scales(5, aoi_max))
+        self.conv = MultiAgentConvNet(n_agents=n_agents, centralized=False, share_params=share_params,
+                                      in_features=5, **conv)
+        self.share_params, self.n_agents = share_params, n_agents
+        extra = n_agents if share_params else 0
+        self.head = MultiAgentMLP(n_agent_inputs=flat + extra, n_agent_outputs=n_actions, n_agents=n_agents,
+                                  centralized=False, share_params=share_params, depth=len(_head_cells(arch)),
+                                  num_cells=_head_cells(arch) or 1, activation_class=nn.ReLU)
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        x = self.conv(self.scale(obs))
+        if self.share_params:
+            ids = torch.eye(self.n_agents, device=x.device).expand(*x.shape[:-1], self.n_agents)
+            x = torch.cat([x, ids], -1)
+        return self.head(x)

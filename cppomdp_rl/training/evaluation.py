@@ -1,0 +1,78 @@
+"""Greedy evaluation over N episodes: N_step distribution, success, channel use, heatmaps.
+
+Each of the `num_envs` grids plays the same number of episodes and then stays frozen, so short
+episodes are not over-represented (stopping at the first N finished episodes would bias N_step
+down) and the heatmaps count exactly the evaluated episodes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import torch
+from tensordict.nn import TensorDictModuleBase, TensorDictSequential
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+from ..envs import CPPOMDPEnv, EnvConfig
+
+PERCENTILES = (5, 25, 50, 75, 95)
+
+
+def summarize(n_step: np.ndarray, success: np.ndarray, tx: np.ndarray, coll: np.ndarray, K_p: int) -> dict:
+    comm_slots = np.ceil(n_step / K_p).sum()
+    out = {
+        "episodes": int(n_step.size),
+        "n_step_mean": float(n_step.mean()),
+        **{f"n_step_p{p}": float(np.percentile(n_step, p)) for p in PERCENTILES},
+        "success_rate": float(success.mean()),
+        "transmissions_per_comm_slot": float(tx.sum() / max(comm_slots, 1)),
+        "collisions_per_comm_slot": float(coll.sum() / max(comm_slots, 1)),
+    }
+    return out
+
+
+@torch.no_grad()
+def evaluate(
+    env_cfg: EnvConfig,
+    robot: TensorDictModuleBase | str,
+    sender: TensorDictModuleBase,
+    n_episodes: int,
+    num_envs: int,
+    seed: int,
+    device: str = "cpu",
+) -> dict:
+    """`robot` is a policy module or "oracle" (the planner, which needs the env it plans in)."""
+    num_envs = max(1, min(num_envs, n_episodes))
+    quota = math.ceil(n_episodes / num_envs)
+    env = CPPOMDPEnv(env_cfg, num_envs=num_envs, device=device, seed=seed, record_heatmaps=True)
+    if robot == "oracle":
+        from ..planners import OraclePlanner
+
+        robot = OraclePlanner(env)
+    policy = TensorDictSequential(robot, sender)
+    played = torch.zeros(num_envs, dtype=torch.long, device=env.device)
+    rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions")}
+    td = env.reset()
+    with set_exploration_type(ExplorationType.DETERMINISTIC):
+        while bool((played < quota).any()):
+            policy(td)
+            nxt = env.step(td).get("next")
+            done = nxt.get("done").squeeze(-1) & (played < quota)
+            if done.any():
+                ep = nxt.get("episode")[done]
+                for k in rows:
+                    rows[k].append(ep.get(k).squeeze(-1).cpu())
+                played += done.long()
+                again = done & (played < quota)
+                if again.any():
+                    nxt.set("_reset", again[:, None])
+                    nxt = env.reset(nxt)
+            td = nxt.exclude("_reset")
+    arr = {k: torch.cat(v).numpy().astype(float) for k, v in rows.items()}
+    out = summarize(arr["n_step"], arr["success"], arr["transmissions"], arr["collisions"], env_cfg.K_p)
+    heat = env.heatmaps()
+    out["heatmap_visits"] = (heat["visits"] / heat["visits"].sum().clamp(min=1)).cpu().tolist()
+    out["heatmap_blocks"] = (heat["blocks"] / heat["blocks"].sum().clamp(min=1)).cpu().tolist()
+    out["n_step_all"] = arr["n_step"].astype(int).tolist()
+    return out

@@ -1,0 +1,226 @@
+"""The training run: phases from the round scheduler, each a collector → replay buffer → DQN loop.
+
+A phase is cut into chunks of `budget.checkpoint_every` episodes. Every chunk starts from freshly
+reset grids seeded from (seed, phase, chunk) and ends with a checkpoint, so a run resumed from any
+checkpoint replays exactly what the uninterrupted run would have done (the state that crosses a
+chunk boundary — networks, optimizers, ε, replay buffers, torch's RNG, counters — is all saved).
+"""
+
+from __future__ import annotations
+
+import signal
+import time
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+import torch
+from tensordict.nn import TensorDictSequential
+from torchrl.collectors import Collector
+from torchrl.record.loggers.tensorboard import TensorboardLogger
+from tqdm.auto import tqdm
+
+from ..config import TrainConfig, flat_dict
+from ..envs import CPPOMDPEnv
+from ..envs.sensor_decision_env import SensorDecisionEnv
+from ..learners.dqn import DQNLearner
+from ..senders import make_sender
+from . import checkpoint
+from .rounds import Phase, schedule
+
+FORMAT = 1
+
+
+class Interrupted(RuntimeError):
+    pass
+
+
+def chunk_seed(seed: int, phase: int, chunk: int) -> int:
+    return (seed * 1_000_003 + phase * 10_007 + chunk) % (2**31)
+
+
+class Trainer:
+    def __init__(self, cfg: TrainConfig, run_dir: Path):
+        self.cfg, self.run_dir = cfg, Path(run_dir)
+        self.device = torch.device(cfg.device)
+        self.ckpt_dir = self.run_dir / "checkpoints"
+        torch.manual_seed(cfg.seed)
+        self.learners = {"robot": DQNLearner("robot", cfg.robot, cfg.env, self.device)}
+        if cfg.strategy.learn_sensors:
+            self.learners["sensors"] = DQNLearner("sensors", cfg.sensors, cfg.env, self.device)
+        b = cfg.budget
+        self.phases = schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes)
+        self.phase_index, self.phase_episodes = 0, 0
+        self.records = [{"tag": p.tag, "group": p.group, "round": p.round, "episodes": 0, "env_steps": 0,
+                         "robot_slots": 0, "grad_steps": 0, "wall_s": 0.0} for p in self.phases]
+        self.curves: dict[int, list[int]] = {p.index: [] for p in self.phases}  # N_step of finished episodes
+        self.stop_requested = False
+        self.logger: TensorboardLogger | None = None
+
+    # ------------------------------------------------------------------ state
+    def state(self) -> dict:
+        return {
+            "format": FORMAT,
+            "phase_index": self.phase_index,
+            "phase_episodes": self.phase_episodes,
+            "learners": {g: l.state_dict(with_buffer=True) for g, l in self.learners.items()},
+            "torch_rng": torch.get_rng_state(),
+            "records": self.records,
+            "curves": {str(i): torch.tensor(v, dtype=torch.int16) for i, v in self.curves.items()},
+        }
+
+    def load(self, state: dict) -> None:
+        if state.get("format") != FORMAT:
+            raise checkpoint.CheckpointError(f"checkpoint format {state.get('format')!r}, expected {FORMAT}")
+        self.phase_index, self.phase_episodes = state["phase_index"], state["phase_episodes"]
+        for g, l in self.learners.items():
+            l.load_state_dict(state["learners"][g])
+        torch.set_rng_state(state["torch_rng"])
+        self.records = state["records"]
+        self.curves = {int(i): v.tolist() for i, v in state["curves"].items()}
+
+    def save(self) -> Path:
+        path = self.ckpt_dir / "last.pt"
+        checkpoint.save(path, self.state())
+        return path
+
+    # ------------------------------------------------------------------ policies
+    def sender_for(self, phase: Phase, seed: int):
+        s = self.cfg.strategy
+        if phase.sensors_from == "learned":
+            return self.learners["sensors"].greedy
+        kwargs = {"p": s.aloha_p} if s.sender == "aloha" else {}
+        return make_sender(s.sender, self.cfg.env, seed=seed, **kwargs)
+
+    def final_sender(self, seed: int):
+        last = self.phases[-1]
+        return self.sender_for(last, seed)
+
+    # ------------------------------------------------------------------ loop
+    def run(self) -> None:
+        self.logger = TensorboardLogger(exp_name="", log_dir=str(self.run_dir / "tensorboard"))
+        previous = {signal.SIGINT: signal.getsignal(signal.SIGINT), signal.SIGTERM: signal.getsignal(signal.SIGTERM)}
+
+        def request_stop(signum, frame):
+            self.stop_requested = True
+
+        for s in previous:
+            signal.signal(s, request_stop)
+        try:
+            while self.phase_index < len(self.phases):
+                self.run_phase(self.phases[self.phase_index])
+                self.phase_index, self.phase_episodes = self.phase_index + 1, 0
+                self.save()
+        finally:
+            for s, h in previous.items():
+                signal.signal(s, h)
+
+    def global_episodes(self) -> int:
+        return sum(r["episodes"] for r in self.records)
+
+    def run_phase(self, phase: Phase) -> None:
+        cfg, b = self.cfg, self.cfg.budget
+        learner = self.learners[phase.group]
+        if self.phase_episodes == 0:
+            if learner.cfg.reset_between_rounds and phase.round > 1:
+                learner.reset_parameters()
+            elif learner.cfg.clear_buffer_each_phase:
+                learner.buffer.empty()
+        bar = tqdm(total=phase.episodes, initial=self.phase_episodes, disable=not cfg.progress, dynamic_ncols=True,
+                   desc=f"round {min(phase.round, b.n_rounds)}/{b.n_rounds} {phase.group}"
+                   + (" (final)" if phase.round > b.n_rounds else ""))
+        rec = self.records[phase.index]
+        while self.phase_episodes < phase.episodes:
+            chunk = self.phase_episodes // b.checkpoint_every
+            target = min(b.checkpoint_every * (chunk + 1), phase.episodes)
+            t0 = time.perf_counter()
+            done_eps = self.run_chunk(phase, learner, chunk, target, bar)
+            rec["wall_s"] += time.perf_counter() - t0
+            self.phase_episodes = done_eps
+            self.save()
+            if self.stop_requested:
+                raise Interrupted(f"stopped by a signal; last checkpoint {self.ckpt_dir / 'last.pt'}")
+        bar.close()
+
+    def run_chunk(self, phase: Phase, learner: DQNLearner, chunk: int, target: int, bar) -> int:
+        cfg, b = self.cfg, self.cfg.budget
+        seed = chunk_seed(cfg.seed, phase.index, chunk)
+        env = CPPOMDPEnv(cfg.env, num_envs=b.num_envs, device=self.device, seed=seed)
+        if phase.group == "robot":
+            policy = TensorDictSequential(learner.explore, self.sender_for(phase, seed))
+            run_env = env
+        else:
+            run_env = SensorDecisionEnv(env, self.learners["robot"].greedy)
+            policy = learner.explore
+        collector = Collector(run_env, policy, frames_per_batch=b.num_envs * b.frames_per_env, total_frames=-1,
+                              device=self.device)
+        rec = self.records[phase.index]
+        episodes = self.phase_episodes
+        try:
+            for batch in collector:
+                done = batch.get(("next", "done")).squeeze(-1)
+                ep = batch.get(("next", "episode"))[done]
+                n_new = int(done.sum())
+                learner.add(batch)
+                loss = learner.update()
+                episodes += n_new
+                eps = learner.set_progress(episodes / phase.episodes)
+                rec["env_steps"] += batch.numel()
+                rec["robot_slots"] += batch.numel() if phase.group == "robot" else 0
+                rec["episodes"] += n_new
+                rec["grad_steps"] = learner.grad_steps
+                self.log_batch(phase, ep, loss, eps, batch)
+                bar.update(n_new)
+                if n_new:
+                    bar.set_postfix(N_step=f"{ep.get('n_step').float().mean().item():.1f}", eps=f"{eps:.2f}")
+                if episodes >= target or self.stop_requested:
+                    break
+        finally:
+            collector.shutdown()
+        if phase.group == "sensors":
+            rec["robot_slots"] += run_env.slots
+        return episodes
+
+    def log_batch(self, phase: Phase, ep, loss, eps, batch) -> None:
+        step = self.global_episodes()
+        tag = phase.tag
+        lg = self.logger
+        if loss is not None:
+            lg.log_scalar(f"{tag}/loss", loss, step=step)
+        lg.log_scalar(f"{tag}/epsilon", eps, step=step)
+        n = ep.get("n_step").reshape(-1).float()
+        if n.numel() == 0:
+            return
+        self.curves[phase.index].extend(n.to(torch.int16).tolist())
+        q = torch.quantile(n, torch.tensor([0.25, 0.5, 0.75]))
+        comm = torch.ceil(n / self.cfg.env.K_p).sum().clamp(min=1)
+        scalars = {
+            "episode_return": ep.get("return").float().mean(), "n_step_mean": n.mean(), "n_step_median": q[1],
+            "n_step_p25": q[0], "n_step_p75": q[2], "success_rate": ep.get("success").float().mean(),
+            "transmissions_per_comm_slot": ep.get("transmissions").float().sum() / comm,
+            "collisions_per_comm_slot": ep.get("collisions").float().sum() / comm,
+        }
+        for k, v in scalars.items():
+            lg.log_scalar(f"{tag}/{k}", float(v), step=step)
+        lg.log_scalar("train/n_step_mean", float(n.mean()), step=step)
+
+    def hparams(self) -> dict:
+        out = {}
+        for k, v in flat_dict(self.cfg).items():
+            out[k] = v if isinstance(v, (int, float, str, bool)) else str(v)
+        return out
+
+
+def curve(values: list[int], window: int) -> dict:
+    """Mean and 25th/75th percentiles of N_step over consecutive windows of episodes (Fig. 5)."""
+    v = np.asarray(values, dtype=float)
+    if v.size == 0:
+        return {"episode": [], "mean": [], "p25": [], "p75": []}
+    window = max(1, min(window, v.size))
+    n = v.size // window
+    w = v[: n * window].reshape(n, window)
+    return {"episode": ((np.arange(n) + 1) * window).tolist(), "mean": w.mean(1).tolist(),
+            "p25": np.percentile(w, 25, axis=1).tolist(), "p75": np.percentile(w, 75, axis=1).tolist()}
+
+
+__all__ = ["Trainer", "Interrupted", "curve", "asdict"]

@@ -18,7 +18,7 @@ from torchrl.envs.utils import step_mdp
 from _helpers import (FREE, MOVES, OBSTACLE, TARGET, TASK_CHANNELS, UNKNOWN, block_cells_ref, dist,
                       fov_ref, make_env, snapshot, wall_rows)
 
-SETTINGS = settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 B, STEPS = 4, 36
 UP = 2
 
@@ -331,3 +331,33 @@ def test_openings_and_targets_drift():
             if not (getattr(env.scenario, key) == before[key]).all():
                 changed_at.add(k + 1)
         assert changed_at == {5, 10}, (task, changed_at)
+
+
+def test_drift_distribution_matches_spec():
+    """P(z' = z) ∝ (N - |z - z_prev|)² for openings and for each target coordinate (SPEC.md)."""
+    B, N = 6000, 12
+    z = torch.arange(N, dtype=torch.float64)
+    for task in ("debris", "muling"):
+        env = make_env(task, "centralized", B=B, seed=9)
+        td = env.reset()
+        if task == "debris":
+            env.scenario._set(torch.arange(B), torch.tensor([[2, 6, 11]]).expand(B, 3))
+        else:
+            env.scenario.targets = torch.tensor([[[2, 6], [11, 0]]]).expand(B, 2, 2).clone()
+            env.scenario.active = torch.ones(B, 2, dtype=torch.bool)
+            env.pos = torch.tensor([[0, 11]]).expand(B, 2).clone()  # away from every target path
+        env.map = env.scenario.true_map(env.grid.cell_id(env.pos))
+        for _ in range(env.cfg.K_p):  # the K_p-th step is a dynamics slot
+            td.set(("robot", "action"), torch.full((B,), 2))  # up: from row 0 or the top row
+            td.set(("sensors", "action"), torch.zeros(B, 1, dtype=torch.long))
+            td = step_mdp(env.step(td))
+        if task == "debris":
+            samples = {prev: env.scenario.openings[:, j] for j, prev in enumerate((2, 6, 11))}
+        else:
+            t = env.scenario.targets
+            samples = {2: t[:, 0, 0], 6: t[:, 0, 1], 11: t[:, 1, 0], 0: t[:, 1, 1]}
+        for prev, got in samples.items():
+            w = (N - (z - prev).abs()) ** 2
+            expect = w / w.sum()
+            freq = torch.bincount(got, minlength=N).double() / B
+            assert (freq - expect).abs().max() < 0.02, (task, prev, freq, expect)

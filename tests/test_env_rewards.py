@@ -137,8 +137,8 @@ def test_debris_n_step_counts_slots_used():
 
 
 # ----------------------------------------------------------------------------- muling
-def muling(pos, targets, active, vessel=(5, 11), channel="centralized", n_targets=2):
-    env = make_env("muling", channel, B=1, seed=0, sigma=SIGMA, rho=RHO, n_targets=n_targets)
+def muling(pos, targets, active, vessel=(5, 11), channel="centralized", n_targets=2, **kw):
+    env = make_env("muling", channel, B=1, seed=0, sigma=SIGMA, rho=RHO, n_targets=n_targets, **kw)
     td = env.reset()
     env.pos = torch.tensor([pos])
     env.vessel = torch.tensor([vessel])
@@ -248,3 +248,16 @@ def test_muling_both_targets_in_order():
     # the targets are visited by moves 2 and 5, before the first drift (after move 5) can move them
     assert rewards == pytest.approx([SIGMA] * 9 + [RHO])
     assert out["next", "episode", "n_step"].item() == 10
+
+
+def test_sigma_progress_schedule():
+    """sigma_schedule='progress' (off by default): σ grows with the mission's stage."""
+    env = make_env("debris", "centralized", B=1, seed=0, sigma=SIGMA, rho=RHO, sigma_schedule="progress")
+    td = env.reset()
+    env.pos = torch.tensor([[4, 3]])
+    set_debris(env, [[0, 0, 0]])
+    out, _ = do_step(env, td, UP)  # lands on row 4 of 0..11
+    assert reward(out) == pytest.approx(SIGMA * (1 + 4 / 11))
+    env, td = muling((5, 5), [(5, 7), (1, 1)], [True, False], sigma_schedule="progress")
+    out, _ = do_step(env, td, UP)
+    assert reward(out) == pytest.approx(SIGMA * 1.5)  # one of two targets visited

@@ -1,0 +1,9 @@
+# `python -m cppomdp_rl.evaluate`: see cppomdp_rl/evaluate.py. Writes nothing unless out=<file>.
+defaults:
+  - evaluate_schema
+  - override hydra/job_logging: stdout
+  - _self_
+hydra:
+  output_subdir: null
+  run:
+    dir: .

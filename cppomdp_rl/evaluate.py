@@ -1,0 +1,98 @@
+"""Evaluate a robot policy with a sender over N episodes; print N_step statistics.
+
+    python -m cppomdp_rl.evaluate robot=oracle sender=closest env.task=debris n_test=1000
+    python -m cppomdp_rl.evaluate robot=random env.channel=distributed sender=aloha
+    python -m cppomdp_rl.evaluate run_dir=outputs/cjcc_muling/<time> n_test=10000 seed=7
+
+With run_dir, the run's saved policies (checkpoints/policy.pt) act greedily with the sender of
+its last phase, on the run's own env config; `out=<file.json>` also writes the figures as JSON.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Optional
+
+import hydra
+from hydra.core.config_store import ConfigStore
+from omegaconf import OmegaConf
+
+from .envs import EnvConfig
+
+ROBOTS = ("random", "oracle")
+
+
+@dataclass
+class EvaluateConfig:
+    run_dir: Optional[str] = None
+    robot: str = "oracle"  # without run_dir: "random" or "oracle" (the planner)
+    sender: str = "closest"  # without run_dir: a heuristic sender name
+    n_test: int = 1000
+    num_envs: int = 500
+    seed: int = 12345
+    device: str = "cpu"
+    out: Optional[str] = None
+    env: EnvConfig = field(default_factory=EnvConfig)
+
+
+ConfigStore.instance().store(name="evaluate_schema", node=EvaluateConfig)
+
+
+def load_run(run_dir: Path, device: str = "cpu"):
+    """(TrainConfig, robot greedy policy, sender factory) of a finished run."""
+    from .training import checkpoint
+    from .training.run import load_run_config
+    from .training.trainer import Trainer
+
+    cfg = load_run_config(run_dir)
+    cfg.device = device
+    trainer = Trainer(cfg, run_dir)
+    state = checkpoint.load(Path(run_dir) / "checkpoints" / "policy.pt")
+    for g, learner in trainer.learners.items():
+        learner.greedy.load_state_dict(state[g])
+    return cfg, trainer.learners["robot"].greedy, trainer.final_sender
+
+
+def run(ec: EvaluateConfig) -> dict:
+    from .planners import RandomRobot
+    from .senders import make_sender
+    from .training.evaluation import evaluate
+
+    if ec.n_test < 1 or ec.num_envs < 1:
+        raise ValueError(f"n_test={ec.n_test} and num_envs={ec.num_envs} must be >= 1")
+    if ec.run_dir:
+        cfg, robot, sender_for = load_run(Path(ec.run_dir), ec.device)
+        env_cfg, sender, label = cfg.env, sender_for(ec.seed), f"{cfg.experiment} (learned)"
+    else:
+        env_cfg = ec.env.validate()
+        if ec.robot not in ROBOTS:
+            raise ValueError(f"robot={ec.robot!r} is invalid: must be one of {ROBOTS} (or give run_dir)")
+        robot = "oracle" if ec.robot == "oracle" else RandomRobot(seed=ec.seed)
+        sender = make_sender(ec.sender, env_cfg, seed=ec.seed)
+        label = f"{ec.robot} robot, {ec.sender} sender, {env_cfg.task}/{env_cfg.channel}"
+    res = evaluate(env_cfg, robot, sender, ec.n_test, ec.num_envs, ec.seed, ec.device)
+    print(f"{label}: {res['episodes']} episodes")
+    print("N_step mean {n_step_mean:.2f}  p5 {n_step_p5:.0f}  p25 {n_step_p25:.0f}  median {n_step_p50:.0f}  "
+          "p75 {n_step_p75:.0f}  p95 {n_step_p95:.0f}  success {success_rate:.1%}  "
+          "tx/slot {transmissions_per_comm_slot:.2f}  collisions/slot {collisions_per_comm_slot:.3f}".format(**res))
+    if ec.out:
+        Path(ec.out).write_text(json.dumps({k: v for k, v in res.items() if k != "n_step_all"}, indent=1))
+    return res
+
+
+@hydra.main(version_base="1.3", config_path="../conf", config_name="evaluate")
+def main(cfg) -> None:
+    from .training.checkpoint import CheckpointError
+
+    try:
+        run(OmegaConf.to_object(cfg))
+    except (ValueError, CheckpointError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    main()

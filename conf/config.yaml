@@ -2,11 +2,11 @@
 # groups one by one (scenario=debris strategy=cc budget=smoke); override any key (env.K_p=3).
 defaults:
   - train_schema          # the typed schema (cppomdp_rl/config.py)
-  - scenario: muling
-  - strategy: cjcc
-  - budget: fast
-  - learner@robot: dqn
+  - learner@robot: dqn    # conf/learner/dqn.yaml mirrors cppomdp_rl/learners/dqn.py
   - learner@sensors: dqn
+  - scenario: muling
+  - strategy: cjcc        # after the learners: a strategy may tune them (djcc does)
+  - budget: fast          # last: a budget may override robot.* / sensors.* (smoke, paper)
   - override hydra/job_logging: stdout
   - _self_
 

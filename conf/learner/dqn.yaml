@@ -1,7 +1,7 @@
 # Mirrors cppomdp_rl/learners/dqn.py:DQNConfig. Used for both groups: robot.* and sensors.*.
 network: table1
 share_params: false
-lr: 5.0e-4
+lr: 1.0e-3        # Table II's 1e-5 is budget=paper's; short budgets need a larger step
 gamma: 0.95
 double_dqn: false
 loss_function: l2
@@ -14,7 +14,7 @@ tau: 0.01
 hard_update_period: 500
 eps_init: 0.9
 eps_end: 0.1
-eps_fraction: 1.0
+eps_fraction: 0.7  # anneal over the first 70% of each phase, then exploit
 max_grad_norm: 10.0
 reset_between_rounds: false
 clear_buffer_each_phase: true

@@ -93,8 +93,8 @@ class DQNLearner:
     def _net(self) -> torch.nn.Module:
         c, e = self.cfg, self.env_cfg
         if self.group == "robot":
-            return robot_qnet(c.network, 4, e.aoi_max)
-        return SensorQNet(c.network, e.n_sensors, self.n_actions, e.aoi_max, share_params=c.share_params)
+            return robot_qnet(c.network, 4, e.aoi_max, N=e.N)
+        return SensorQNet(c.network, e.n_sensors, self.n_actions, e.aoi_max, share_params=c.share_params, N=e.N)
 
     def _build(self):
         c, k = self.cfg, self.keys
@@ -118,7 +118,7 @@ class DQNLearner:
             self.updater = SoftUpdate(self.loss, tau=c.tau)
         else:
             self.updater = HardUpdate(self.loss, value_network_update_interval=c.hard_update_period)
-        self.optim = torch.optim.Adam(self.loss.parameters(), lr=c.lr)
+        self.optim = torch.optim.Adam(self.loss.parameters(), lr=c.lr, foreach=True)
         self.buffer = TensorDictReplayBuffer(
             storage=LazyTensorStorage(c.buffer_size, device=self.device), batch_size=c.batch_size
         )

@@ -27,14 +27,18 @@ class ObsScale(nn.Module):
         return obs.float() * self.scale
 
 
-def _conv_kwargs(arch: str, in_ch: int) -> tuple[dict, int]:
+def _conv_kwargs(arch: str, in_ch: int, N: int) -> tuple[dict, int]:
+    """ConvNet arguments and the flattened feature size they give on an N×N input."""
     if arch == "table1":
-        return dict(in_features=in_ch, num_cells=[64, 64, 64], kernel_sizes=3, strides=[1, 4, 4], paddings=1,
-                    activation_class=nn.ReLU), 64
-    if arch == "text":
-        return dict(in_features=in_ch, num_cells=[64, 64, 64, 64], kernel_sizes=3, strides=[1, 1, 2, 2],
-                    paddings=1, activation_class=nn.ReLU), 64 * 9
-    raise ValueError(f"network={arch!r} is unknown: choose one of {ARCHITECTURES}")
+        kw = dict(num_cells=[64, 64, 64], kernel_sizes=3, strides=[1, 4, 4], paddings=1, activation_class=nn.ReLU)
+    elif arch == "text":
+        kw = dict(num_cells=[64, 64, 64, 64], kernel_sizes=3, strides=[1, 1, 2, 2], paddings=1, activation_class=nn.ReLU)
+    else:
+        raise ValueError(f"network={arch!r} is unknown: choose one of {ARCHITECTURES}")
+    side = N
+    for s in kw["strides"]:
+        side = (side + 2 - 3) // s + 1
+    return dict(in_features=in_ch, **kw), 64 * side * side
 
 
 def _head_cells(arch: str) -> list[int]:
@@ -45,9 +49,9 @@ def channel_scales(in_ch: int, aoi_max: int) -> list[float]:
     return [1 / 3, 1 / aoi_max, 1.0, 1.0, 1 / 3][:in_ch]
 
 
-def robot_qnet(arch: str, n_actions: int, aoi_max: int) -> nn.Module:
+def robot_qnet(arch: str, n_actions: int, aoi_max: int, N: int = 12) -> nn.Module:
     """[*, 4, N, N] uint8 → [*, n_actions] Q-values."""
-    conv, flat = _conv_kwargs(arch, 4)
+    conv, flat = _conv_kwargs(arch, 4, N)
     return nn.Sequential(
         ObsScale(channel_scales(4, aoi_max)),
         ConvNet(**conv),
@@ -63,9 +67,10 @@ class SensorQNet(nn.Module):
     and a one-hot agent id is appended to the features so that each buoy can still specialise.
     """
 
-    def __init__(self, arch: str, n_agents: int, n_actions: int, aoi_max: int, share_params: bool = False):
+    def __init__(self, arch: str, n_agents: int, n_actions: int, aoi_max: int, share_params: bool = False,
+                 N: int = 12):
         super().__init__()
-        conv, flat = _conv_kwargs(arch, 5)
+        conv, flat = _conv_kwargs(arch, 5, N)
         conv.pop("in_features")
         self.scale = ObsScale(channel_scales(5, aoi_max))
         self.conv = MultiAgentConvNet(n_agents=n_agents, centralized=False, share_params=share_params,

@@ -33,13 +33,13 @@ class StrategyConfig:
 @dataclass
 class BudgetConfig:
     name: str = "fast"
-    robot_episodes: int = 3_000  # N_train^l per robot phase
-    sensor_episodes: int = 1_500  # N_train^g per sensor phase
+    robot_episodes: int = 1_500  # N_train^l per robot phase
+    sensor_episodes: int = 750  # N_train^g per sensor phase
     n_rounds: int = 2  # N_round
     n_test: int = 2_000  # N_test greedy test episodes
     num_envs: int = 32  # grids stepped together by the collector
     frames_per_env: int = 8  # collector batch = num_envs × frames_per_env steps
-    checkpoint_every: int = 1_000  # episodes between checkpoints within a phase
+    checkpoint_every: int = 500  # episodes between checkpoints within a phase
     eval_envs: int = 500  # grids used by the evaluation
 
 

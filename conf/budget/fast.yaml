@@ -2,11 +2,11 @@
 # The default: one experiment in about 10 minutes on a 2-core laptop CPU (measured: README).
 budget:
   name: fast
-  robot_episodes: 3000
-  sensor_episodes: 1500
+  robot_episodes: 1500
+  sensor_episodes: 750
   n_rounds: 2
   n_test: 2000
   num_envs: 32
   frames_per_env: 8
-  checkpoint_every: 1000
+  checkpoint_every: 500
   eval_envs: 500

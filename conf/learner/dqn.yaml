@@ -7,7 +7,7 @@ double_dqn: false
 loss_function: l2
 batch_size: 128
 buffer_size: 50000
-updates_per_batch: 8
+updates_per_batch: 4   # 4 × 128 samples per 256-frame batch: replay ratio 2
 warmup: 1000
 target_update: soft
 tau: 0.01

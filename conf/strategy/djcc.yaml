@@ -9,4 +9,4 @@ strategy:
   sender: aloha
   aloha_p: null
 sensors:
-  updates_per_batch: 4
+  updates_per_batch: 2

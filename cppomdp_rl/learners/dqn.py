@@ -29,20 +29,20 @@ GROUPS = ("robot", "sensors")
 class DQNConfig:
     network: str = "table1"  # "table1" (SPEC) or "text" (4 conv + 2 linear)
     share_params: bool = False  # sensors only: one network for all buoys, with an agent-id input
-    lr: float = 1e-5  # Table II's ζ
+    lr: float = 1e-3  # Table II's ζ = 1e-5 is budget=paper's; short budgets need a larger step
     gamma: float = 0.95  # Table II's λ; for the sensors, per decision (K_p slots)
     double_dqn: bool = False
     loss_function: str = "l2"  # "l2" | "smooth_l1" | "l1"
     batch_size: int = 128
     buffer_size: int = 50_000  # transitions
-    updates_per_batch: int = 8  # gradient steps per collected batch
+    updates_per_batch: int = 4  # gradient steps per collected batch
     warmup: int = 1_000  # transitions in the buffer before the first gradient step
     target_update: str = "soft"  # "soft" | "hard"
     tau: float = 0.01  # soft update rate
     hard_update_period: int = 500  # gradient steps between hard copies
     eps_init: float = 0.9
     eps_end: float = 0.1
-    eps_fraction: float = 1.0  # fraction of each phase over which ε anneals
+    eps_fraction: float = 0.7  # fraction of each phase over which ε anneals
     max_grad_norm: float = 10.0
     reset_between_rounds: bool = False  # the paper's curves reset the networks every round
     clear_buffer_each_phase: bool = True  # the other group changed: old transitions are stale

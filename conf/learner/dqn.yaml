@@ -1,5 +1,5 @@
 # Mirrors cppomdp_rl/learners/dqn.py:DQNConfig. Used for both groups: robot.* and sensors.*.
-network: table1
+network: tiled     # Table I's widths, kernels that see every cell; table1 = SPEC literal (blind to 95 cells)
 share_params: false
 lr: 1.0e-3        # Table II's 1e-5 is budget=paper's; short budgets need a larger step
 gamma: 0.95

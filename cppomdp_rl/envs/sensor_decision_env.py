@@ -10,7 +10,7 @@ for a buoy that transmitted into a collision. TorchRL has no semi-MDP wrapper; t
 from __future__ import annotations
 
 import torch
-from tensordict import TensorDict, TensorDictBase
+from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModuleBase
 from torchrl.data import Composite
 from torchrl.envs import EnvBase
@@ -69,4 +69,4 @@ class SensorDecisionEnv(EnvBase):
         return out
 
 
-__all__ = ["SensorDecisionEnv", "TensorDict"]
+__all__ = ["SensorDecisionEnv"]

@@ -9,7 +9,6 @@ The config dataclass below is mirrored by conf/learner/dqn.yaml.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import torch
@@ -27,7 +26,7 @@ GROUPS = ("robot", "sensors")
 
 @dataclass
 class DQNConfig:
-    network: str = "table1"  # "table1" (SPEC) or "text" (4 conv + 2 linear)
+    network: str = "tiled"  # "tiled" (Table I, every cell seen), "table1" (SPEC, literal), "text"
     share_params: bool = False  # sensors only: one network for all buoys, with an agent-id input
     lr: float = 1e-3  # Table II's ζ = 1e-5 is budget=paper's; short budgets need a larger step
     gamma: float = 0.95  # Table II's λ; for the sensors, per decision (K_p slots)
@@ -93,8 +92,9 @@ class DQNLearner:
     def _net(self) -> torch.nn.Module:
         c, e = self.cfg, self.env_cfg
         if self.group == "robot":
-            return robot_qnet(c.network, 4, e.aoi_max, N=e.N)
-        return SensorQNet(c.network, e.n_sensors, self.n_actions, e.aoi_max, share_params=c.share_params, N=e.N)
+            return robot_qnet(c.network, 4, e.aoi_max, N=e.N, block=e.block)
+        return SensorQNet(c.network, e.n_sensors, self.n_actions, e.aoi_max, share_params=c.share_params,
+                          N=e.N, block=e.block)
 
     def _build(self):
         c, k = self.cfg, self.keys
@@ -214,4 +214,4 @@ def n_params(module: torch.nn.Module) -> int:
     return sum(p.numel() for p in module.parameters())
 
 
-__all__ = ["DQNConfig", "DQNLearner", "NonFiniteLoss", "math"]
+__all__ = ["DQNConfig", "DQNLearner", "NonFiniteLoss", "n_params"]

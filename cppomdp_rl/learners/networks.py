@@ -1,9 +1,14 @@
 """Q-networks of Sec. IV-B and Table I, built from TorchRL's ConvNet / MultiAgentConvNet / MLP.
 
-`table1` (the default, SPEC): conv 3×3 s1 → 64, conv 3×3 s4 → 64, conv 3×3 s4 → 64 (padding 1:
-12×12 → 12×12 → 3×3 → 1×1), ReLU, linear 64 → |A|. `text` is the text's "four convolutional
-layers followed by two fully connected layers": conv 3×3 s1,s1,s2,s2 → 64 (12 → 12 → 12 → 6 → 3),
-linear 576 → 64, ReLU, linear 64 → |A|.
+`table1` is Table I as SPEC reads it: conv 3×3 s1 → 64, conv 3×3 s4 → 64, conv 3×3 s4 → 64
+(padding 1: 12×12 → 12×12 → 3×3 → 1×1), ReLU, linear 64 → |A|. Its receptive field is blind:
+the last 3×3/s4 conv on a 3×3 map sees only its top-left 2×2, so the output depends on 49 of the
+144 cells (rows and columns 0–6; the vessel's row is never seen; tests/test_networks.py).
+`tiled` (the default) keeps Table I's depth and widths and changes only kernels: conv 3×3 s1,
+conv (N/3)×(N/3) s(N/3) — one output per communication block — then conv 3×3 s1 to 1×1, so every
+cell reaches the output. `text` is the text's "four convolutional layers followed by two fully
+connected layers": conv 3×3 s1,s1,s2,s2 → 64 (12 → 12 → 12 → 6 → 3), linear 576 → 64, ReLU,
+linear 64 → |A|.
 
 Observations arrive as uint8; `ObsScale` turns them into floats in [0, 1] per channel (belief /3,
 AoI / its cap, one-hots as they are), so replay storage stays compact.
@@ -15,7 +20,7 @@ import torch
 from torch import nn
 from torchrl.modules import MLP, ConvNet, MultiAgentConvNet, MultiAgentMLP
 
-ARCHITECTURES = ("table1", "text")
+ARCHITECTURES = ("tiled", "table1", "text")
 
 
 class ObsScale(nn.Module):
@@ -27,17 +32,22 @@ class ObsScale(nn.Module):
         return obs.float() * self.scale
 
 
-def _conv_kwargs(arch: str, in_ch: int, N: int) -> tuple[dict, int]:
+def _conv_kwargs(arch: str, in_ch: int, N: int, block: int = 4) -> tuple[dict, int]:
     """ConvNet arguments and the flattened feature size they give on an N×N input."""
-    if arch == "table1":
+    if arch == "tiled":
+        kw = dict(num_cells=[64, 64, 64], kernel_sizes=[3, block, 3], strides=[1, block, 1], paddings=[1, 0, 0],
+                  activation_class=nn.ReLU)
+    elif arch == "table1":
         kw = dict(num_cells=[64, 64, 64], kernel_sizes=3, strides=[1, 4, 4], paddings=1, activation_class=nn.ReLU)
     elif arch == "text":
         kw = dict(num_cells=[64, 64, 64, 64], kernel_sizes=3, strides=[1, 1, 2, 2], paddings=1, activation_class=nn.ReLU)
     else:
         raise ValueError(f"network={arch!r} is unknown: choose one of {ARCHITECTURES}")
-    side = N
-    for s in kw["strides"]:
-        side = (side + 2 - 3) // s + 1
+    side, n = N, len(kw["num_cells"])
+    ks = kw["kernel_sizes"] if isinstance(kw["kernel_sizes"], list) else [kw["kernel_sizes"]] * n
+    ps = kw["paddings"] if isinstance(kw["paddings"], list) else [kw["paddings"]] * n
+    for k, st, p in zip(ks, kw["strides"], ps):
+        side = (side + 2 * p - k) // st + 1
     return dict(in_features=in_ch, **kw), 64 * side * side
 
 
@@ -49,9 +59,9 @@ def channel_scales(in_ch: int, aoi_max: int) -> list[float]:
     return [1 / 3, 1 / aoi_max, 1.0, 1.0, 1 / 3][:in_ch]
 
 
-def robot_qnet(arch: str, n_actions: int, aoi_max: int, N: int = 12) -> nn.Module:
+def robot_qnet(arch: str, n_actions: int, aoi_max: int, N: int = 12, block: int = 4) -> nn.Module:
     """[*, 4, N, N] uint8 → [*, n_actions] Q-values."""
-    conv, flat = _conv_kwargs(arch, 4, N)
+    conv, flat = _conv_kwargs(arch, 4, N, block)
     return nn.Sequential(
         ObsScale(channel_scales(4, aoi_max)),
         ConvNet(**conv),
@@ -68,9 +78,9 @@ class SensorQNet(nn.Module):
     """
 
     def __init__(self, arch: str, n_agents: int, n_actions: int, aoi_max: int, share_params: bool = False,
-                 N: int = 12):
+                 N: int = 12, block: int = 4):
         super().__init__()
-        conv, flat = _conv_kwargs(arch, 5, N)
+        conv, flat = _conv_kwargs(arch, 5, N, block)
         conv.pop("in_features")
         self.scale = ObsScale(channel_scales(5, aoi_max))
         self.conv = MultiAgentConvNet(n_agents=n_agents, centralized=False, share_params=share_params,

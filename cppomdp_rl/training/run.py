@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import platform
 import time
-from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -111,4 +110,4 @@ def write_outputs(cfg: TrainConfig, trainer: Trainer, learned: dict, planner: di
     lg.experiment.flush()
 
 
-__all__ = ["run_experiment", "load_run_config", "asdict"]
+__all__ = ["run_experiment", "load_run_config"]

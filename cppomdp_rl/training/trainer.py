@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import signal
 import time
-from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -136,6 +135,12 @@ class Trainer:
             t0 = time.perf_counter()
             done_eps = self.run_chunk(phase, learner, chunk, target, bar)
             rec["wall_s"] += time.perf_counter() - t0
+            if self.stop_requested and done_eps < target:
+                # A part of a chunk cannot be replayed exactly (its grids restart from the chunk's
+                # seed on resume), so it is dropped: the last checkpoint stays at a chunk boundary.
+                raise Interrupted(f"stopped by a signal; last checkpoint {self.ckpt_dir / 'last.pt'}"
+                                  if (self.ckpt_dir / "last.pt").is_file() else
+                                  "stopped by a signal before the first checkpoint: nothing to resume")
             self.phase_episodes = done_eps
             self.save()
             if self.stop_requested:
@@ -223,4 +228,4 @@ def curve(values: list[int], window: int) -> dict:
             "p25": np.percentile(w, 25, axis=1).tolist(), "p75": np.percentile(w, 75, axis=1).tolist()}
 
 
-__all__ = ["Trainer", "Interrupted", "curve", "asdict"]
+__all__ = ["Trainer", "Interrupted", "curve"]

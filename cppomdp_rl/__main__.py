@@ -32,8 +32,9 @@ def main(cfg: DictConfig) -> float:
         print(f"error: training diverged: {e}. The last good checkpoint is kept.", file=sys.stderr)
         sys.exit(1)
     except Interrupted as e:
-        print(f"interrupted: {e}\nresume with: python -m cppomdp_rl resume={run_dir if not train_cfg.resume else train_cfg.resume}",
-              file=sys.stderr)
+        where = Path(train_cfg.resume or run_dir)
+        hint = f"\nresume with: python -m cppomdp_rl resume={where}" if (where / "checkpoints" / "last.pt").is_file() else ""
+        print(f"interrupted: {e}{hint}", file=sys.stderr)
         sys.exit(130)
     out = Path(train_cfg.resume or run_dir)
     ev = result["evaluation"]

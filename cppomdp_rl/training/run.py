@@ -39,7 +39,7 @@ def run_experiment(cfg: TrainConfig, run_dir: Path) -> dict:
         state = checkpoint.load(run_dir / "checkpoints" / "last.pt")
         cfg = saved
     else:
-        state = None
+        cfg, state = validate(cfg), None  # a TrainConfig built in code has not met `to_dataclass`
     if cfg.threads:
         torch.set_num_threads(cfg.threads)
     run_dir.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,80 @@
+"""Shared helpers for the training-pipeline tests (config composition, CLI runs, run outputs)."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+CONF = ROOT / "conf"
+PYTHON = sys.executable  # the virtualenv's interpreter that runs pytest
+STRATEGIES = ("cjcc", "djcc", "cc", "rc", "oc")
+SCENARIOS = ("debris", "muling")
+EXPERIMENTS = tuple(f"{s}_{t}" for s in STRATEGIES for t in SCENARIOS)
+JCC = ("cjcc", "djcc")
+SMOKE = ("budget=smoke", "progress=false")
+
+EVAL_KEYS = ("n_step_mean", "n_step_p5", "n_step_p25", "n_step_p50", "n_step_p75", "n_step_p95", "success_rate",
+             "transmissions_per_comm_slot", "collisions_per_comm_slot")
+RUN_OUTPUTS = ("config.yaml", "results.json", "n_step_test.npy", "figures/n_step_boxplot.png",
+               "figures/heatmaps.png", "figures/training_curve.png", "checkpoints/last.pt", "checkpoints/policy.pt")
+
+
+def compose_cfg(*overrides: str):
+    """The validated `TrainConfig` that `python -m cppomdp_rl <overrides>` would run."""
+    from hydra import compose, initialize_config_dir
+
+    from cppomdp_rl.config import register_configs, to_dataclass
+
+    register_configs()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return to_dataclass(compose("config", overrides=list(overrides)))
+
+
+def smoke_cfg(experiment: str, *overrides: str):
+    return compose_cfg(f"+experiment={experiment}", *SMOKE, *overrides)
+
+
+def cli_env() -> dict:
+    env = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", PYTHONUNBUFFERED="1")
+    env.pop("HYDRA_FULL_ERROR", None)
+    return env
+
+
+def cli(*args: str, cwd: Path, module: str = "cppomdp_rl", timeout: float = 300) -> subprocess.CompletedProcess:
+    """Run `python -m <module> <args>` the way a user does; cwd is a scratch directory."""
+    return subprocess.run([PYTHON, "-m", module, *args], cwd=cwd, env=cli_env(), capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def tree_digest(root: Path) -> dict[str, str]:
+    """relative path → sha256 of every file below `root` (to check that nothing was touched)."""
+    root = Path(root)
+    return {str(p.relative_to(root)): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+def files_in(root: Path) -> list[str]:
+    root = Path(root)
+    return sorted(str(p.relative_to(root)) for p in root.rglob("*") if p.is_file()) if root.exists() else []
+
+
+def policy_weights(run_dir: Path) -> dict:
+    from cppomdp_rl.training import checkpoint
+
+    return checkpoint.load(Path(run_dir) / "checkpoints" / "policy.pt")
+
+
+def assert_same_weights(a: dict, b: dict) -> None:
+    import torch
+
+    assert a.keys() == b.keys()
+    for group in a:
+        if group == "format":
+            continue
+        assert a[group].keys() == b[group].keys(), group
+        for k in a[group]:
+            assert torch.equal(a[group][k], b[group][k]), f"{group}.{k} differs"

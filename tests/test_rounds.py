@@ -1,0 +1,161 @@
+"""The round scheduler, the freezing of the group that does not train, and the sensors' semi-MDP
+reward (SensorDecisionEnv) against a slot-by-slot replay of the same episodes."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+from _pipeline import smoke_cfg
+
+from cppomdp_rl.envs import CPPOMDPEnv, EnvConfig
+from cppomdp_rl.envs.sensor_decision_env import SensorDecisionEnv
+from cppomdp_rl.senders import Aloha, ClosestBlock
+from cppomdp_rl.training.rounds import Phase, schedule
+from cppomdp_rl.training.trainer import Trainer
+
+
+# ----------------------------------------------------------------------------- schedule
+def test_schedule_jcc_two_rounds():
+    got = schedule(True, n_rounds=2, robot_episodes=100, sensor_episodes=50)
+    assert got == [
+        Phase(0, 1, "robot", 100, "heuristic"),  # round 1: the predetermined sender
+        Phase(1, 1, "sensors", 50, "learned"),
+        Phase(2, 2, "robot", 100, "learned"),
+        Phase(3, 2, "sensors", 50, "learned"),
+        Phase(4, 3, "robot", 100, "learned"),  # the final robot phase
+    ]
+    assert [p.tag for p in got] == ["r1_robot", "r1_sensors", "r2_robot", "r2_sensors", "r3_robot"]
+
+
+@pytest.mark.parametrize("n_rounds", [1, 3])
+def test_schedule_jcc_length_and_alternation(n_rounds):
+    got = schedule(True, n_rounds, 7, 3)
+    assert len(got) == 2 * n_rounds + 1
+    assert [p.index for p in got] == list(range(len(got)))
+    assert [p.group for p in got] == ["robot", "sensors"] * n_rounds + ["robot"]
+    assert [p.episodes for p in got] == [7, 3] * n_rounds + [7]
+    assert got[-1].round == n_rounds + 1
+
+
+def test_schedule_nc_is_one_robot_phase():
+    assert schedule(False, n_rounds=2, robot_episodes=100, sensor_episodes=50) == [
+        Phase(0, 1, "robot", 100, "heuristic")]
+
+
+# ----------------------------------------------------------------------------- freezing
+def params(learner) -> dict[str, torch.Tensor]:
+    """Online and target networks of a group."""
+    return {k: v.detach().clone() for k, v in learner.loss.state_dict().items() if torch.is_tensor(v)}
+
+
+def same(a: dict, b: dict) -> bool:
+    return a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+
+
+@pytest.mark.parametrize("experiment", ["cjcc_muling", "djcc_debris"])
+def test_only_the_phase_group_changes(experiment, tmp_path, monkeypatch):
+    cfg = smoke_cfg(experiment, "figures=false")
+    trainer = Trainer(cfg, tmp_path)
+    log = []
+    original = Trainer.run_phase
+
+    def run_phase(self, phase):
+        before = {g: (params(l), l.grad_steps) for g, l in self.learners.items()}
+        original(self, phase)
+        after = {g: (params(l), l.grad_steps) for g, l in self.learners.items()}
+        log.append((phase, before, after))
+
+    monkeypatch.setattr(Trainer, "run_phase", run_phase)
+    trainer.run()
+
+    assert [p.group for p, _, _ in log] == ["robot", "sensors", "robot"]
+    for phase, before, after in log:
+        for group in ("robot", "sensors"):
+            (p0, g0), (p1, g1) = before[group], after[group]
+            if group == phase.group:
+                assert g1 > g0, f"{phase.tag}: {group} took no gradient step"
+                assert not same(p0, p1), f"{phase.tag}: the training group's parameters did not change"
+            else:
+                assert g1 == g0, f"{phase.tag}: frozen {group} took gradient steps"
+                assert same(p0, p1), f"{phase.tag}: frozen {group} parameters changed"
+
+    # Round 1's robot phase uses the predetermined sender; later robot phases the learned sensors.
+    first = trainer.sender_for(trainer.phases[0], seed=0)
+    if cfg.strategy.name == "cjcc":
+        assert isinstance(first, ClosestBlock)
+    else:
+        assert isinstance(first, Aloha) and first.p == pytest.approx(1 / cfg.env.G)
+    assert trainer.sender_for(trainer.phases[2], seed=0) is trainer.learners["sensors"].greedy
+
+
+# ----------------------------------------------------------------------------- sensor reward
+class RecordingRobot:
+    """Random moves from its own generator; remembers every action it took."""
+
+    def __init__(self, seed: int):
+        self.g = torch.Generator().manual_seed(seed)
+        self.actions: list[torch.Tensor] = []
+
+    def __call__(self, td):
+        a = torch.randint(4, td.batch_size, generator=self.g)
+        self.actions.append(a.clone())
+        td.set(("robot", "action"), a)
+        return td
+
+
+@pytest.mark.parametrize("task,channel", [("muling", "distributed"), ("debris", "distributed"),
+                                          ("debris", "centralized")])
+def test_sensor_reward_is_window_sum_or_minus_eta(task, channel):
+    B, seed, eta = 16, 3, 0.7
+    cfg = EnvConfig(task=task, channel=channel, eta=eta)
+    K_p, G = cfg.K_p, cfg.n_sensors
+    robot = RecordingRobot(seed=11)
+    sde = SensorDecisionEnv(CPPOMDPEnv(cfg, num_envs=B, seed=seed), robot)
+    twin = CPPOMDPEnv(cfg, num_envs=B, seed=seed)  # replayed slot by slot with the same actions
+    td, ttd = sde.reset(), twin.reset()
+    assert torch.equal(td.get(("sensors", "observation")), ttd.get(("sensors", "observation")))
+    g = torch.Generator().manual_seed(5)
+    n_collider = n_paid = 0
+    for _ in range(cfg.K // K_p):
+        live = ~twin.done.clone()
+        assert torch.equal(twin.k[live] % K_p, torch.zeros_like(twin.k[live]))  # decisions at comm slots
+        if channel == "distributed":
+            a = (torch.rand(B, G, generator=g) < 0.25).long()
+        else:
+            a = torch.randint(cfg.C, (B, G), generator=g)
+        td.set(("sensors", "action"), a)
+        robot.actions.clear()
+        nxt = sde.step(td).get("next")
+        assert 1 <= len(robot.actions) <= K_p
+
+        window = torch.zeros(B)
+        for move in robot.actions:
+            ttd.set(("robot", "action"), move)
+            ttd.set(("sensors", "action"), a)
+            ttd = twin.step(ttd).get("next")
+            window += ttd.get(("robot", "reward")).squeeze(-1)
+        if channel == "distributed":
+            talking = a == 1
+            collider = talking & (talking.sum(-1, keepdim=True) >= 2) & live[:, None]
+        else:
+            collider = torch.zeros(B, G, dtype=torch.bool)
+        expected = torch.where(collider, -eta, window[:, None].expand(B, G))
+        expected = torch.where(live[:, None], expected, 0.0)  # finished grids stay frozen
+
+        reward = nxt.get(("sensors", "reward"))
+        assert reward.shape == (B, G, 1)
+        torch.testing.assert_close(reward.squeeze(-1), expected, rtol=0, atol=1e-5)
+        # The next decision sees the world after the whole window.
+        assert torch.equal(nxt.get(("sensors", "observation")), ttd.get(("sensors", "observation")))
+        assert torch.equal(nxt.get("slot"), ttd.get("slot"))
+        assert torch.equal(nxt.get("done"), ttd.get("done"))
+        n_collider += int(collider.sum())
+        n_paid += int(((expected != 0) & ~collider).sum())
+        td = nxt
+        if bool(twin.done.all()):
+            break
+    assert n_paid > 0, "no window earned a robot reward: the test checked nothing"
+    if channel == "distributed":
+        assert n_collider > 0, "no collision happened: the -eta branch was not checked"
+    assert bool(twin.done.all())
+    assert sde.slots == int(twin.k.sum())  # live robot slots, for the throughput records

@@ -2,8 +2,8 @@
 # The default: one experiment in about 10 minutes on a 2-core laptop CPU (measured: README).
 budget:
   name: fast
-  robot_episodes: 1500
-  sensor_episodes: 750
+  robot_episodes: 2500
+  sensor_episodes: 1250
   n_rounds: 2
   n_test: 2000
   num_envs: 32

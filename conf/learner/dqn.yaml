@@ -14,7 +14,7 @@ tau: 0.01
 hard_update_period: 500
 eps_init: 0.9
 eps_end: 0.1
-eps_fraction: 0.7  # anneal over the first 70% of each phase, then exploit
+eps_fraction: 1.0  # ε reaches eps_end at the end of each phase; < 1 leaves a greedy tail
 max_grad_norm: 10.0
 reset_between_rounds: false
 clear_buffer_each_phase: true

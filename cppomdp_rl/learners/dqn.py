@@ -41,7 +41,7 @@ class DQNConfig:
     hard_update_period: int = 500  # gradient steps between hard copies
     eps_init: float = 0.9
     eps_end: float = 0.1
-    eps_fraction: float = 0.7  # fraction of each phase over which ε anneals
+    eps_fraction: float = 1.0  # fraction of each phase over which ε anneals
     max_grad_norm: float = 10.0
     reset_between_rounds: bool = False  # the paper's curves reset the networks every round
     clear_buffer_each_phase: bool = True  # the other group changed: old transitions are stale

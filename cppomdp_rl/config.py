@@ -33,8 +33,8 @@ class StrategyConfig:
 @dataclass
 class BudgetConfig:
     name: str = "fast"
-    robot_episodes: int = 2_500  # N_train^l per robot phase
-    sensor_episodes: int = 1_250  # N_train^g per sensor phase
+    robot_episodes: int = 1_500  # N_train^l per robot phase
+    sensor_episodes: int = 750  # N_train^g per sensor phase
     n_rounds: int = 2  # N_round
     n_test: int = 2_000  # N_test greedy test episodes
     num_envs: int = 32  # grids stepped together by the collector

@@ -1,9 +1,10 @@
 # @package _global_
-# The default: one experiment in about 10 minutes on a 2-core laptop CPU (measured: README).
+# The default: one experiment in about 10 minutes on a 2-core CPU, for the slowest setting (DJCC);
+# measured: cjcc_muling 5 min 47 s, djcc_muling ~11 min (README).
 budget:
   name: fast
-  robot_episodes: 2500
-  sensor_episodes: 1250
+  robot_episodes: 1500
+  sensor_episodes: 750
   n_rounds: 2
   n_test: 2000
   num_envs: 32

@@ -1,6 +1,6 @@
 # @package _global_
 # The default: one experiment in about 10 minutes on a 2-core CPU, for the slowest setting (DJCC);
-# measured: cjcc_muling 5 min 47 s, djcc_muling ~11 min (README).
+# measured: cjcc_muling 5 min 44 s, djcc_muling ~11 min (README).
 budget:
   name: fast
   robot_episodes: 1500

@@ -92,6 +92,7 @@ class CPPOMDPEnv(EnvBase):
         self.window_collided = z(B, G, dtype=torch.bool)
         self.ep_return = z(B, dtype=torch.float32)
         self.ep_tx, self.ep_coll, self.ep_deliv = z(B), z(B), z(B)
+        self._rows = torch.arange(B, device=dev)
 
     def reset_heatmaps(self):
         N, C = self.cfg.N, self.cfg.C
@@ -160,7 +161,10 @@ class CPPOMDPEnv(EnvBase):
         here = self.grid.cell_id(self.pos)
         if rows is None:
             aged = self.aoi.clamp(max=self.cfg.aoi_max - 1) + 1
-            self.aoi = aged if live is None else torch.where(live[:, None], aged, self.aoi)
+            if live is not None and not bool(live.all()):  # rare under a collector: done rows reset at once
+                frozen = (~live).nonzero().squeeze(-1)
+                aged[frozen] = self.aoi[frozen]
+            self.aoi = aged
         if delivered is None:  # the oracle channel: M̂ = M, Δ = 0
             sel = torch.ones_like(here, dtype=torch.bool) if rows is None else rows
             self.belief = torch.where(sel[:, None], self.map, self.belief)
@@ -270,8 +274,11 @@ class CPPOMDPEnv(EnvBase):
         sensors = torch.empty(B, G, 5, N2, dtype=torch.uint8, device=self.device)
         sensors[:, 0, 0] = self.belief
         sensors[:, 0, 1] = self.aoi
-        sensors[:, 0, 2] = self.grid.cell_ids == self.grid.cell_id(self.pos)[:, None]
-        sensors[:, 0, 3] = self.grid.cell_ids == self.grid.cell_id(self.vessel)[:, None]
+        sensors[:, 0, 2:4] = 0
+        # One-hots by writing B ones at flat offsets: far cheaper than comparing all N*N cells.
+        flat, rows = sensors.view(B, -1), self._rows
+        flat[rows, 2 * N2 + self.grid.cell_id(self.pos)] = 1
+        flat[rows, 3 * N2 + self.grid.cell_id(self.vessel)] = 1
         if G > 1:
             sensors[:, 1:, :4] = sensors[:, :1, :4]
         sensors[:, :, 4] = self.channel.views(self.map)

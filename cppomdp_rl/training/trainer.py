@@ -157,8 +157,9 @@ class Trainer:
         else:
             run_env = SensorDecisionEnv(env, self.learners["robot"].greedy)
             policy = learner.explore
+        # The Q-policies are stateless: no InitTracker (or other policy transform) is needed.
         collector = Collector(run_env, policy, frames_per_batch=b.num_envs * b.frames_per_env, total_frames=-1,
-                              device=self.device)
+                              device=self.device, auto_register_policy_transforms=False)
         rec = self.records[phase.index]
         episodes = self.phase_episodes
         try:

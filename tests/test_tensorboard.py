@@ -12,7 +12,6 @@ import urllib.parse
 import urllib.request
 from pathlib import Path
 
-import pytest
 from _pipeline import PYTHON, cli_env
 
 TENSORBOARD = Path(PYTHON).parent / "tensorboard"

@@ -41,9 +41,6 @@ from .grid import FREE, UNKNOWN, Grid
 from .scenarios import SCENARIOS
 from .scenarios.base import same_cell
 
-EPISODE_KEYS = ("n_step", "success", "return", "transmissions", "collisions", "deliveries")
-
-
 class CPPOMDPEnv(EnvBase):
     batch_locked = True
 

@@ -22,6 +22,7 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) -m cppomdp_rl.bench.env_throughput --out bench_results/env_throughput.json
+	$(PY) -m cppomdp_rl.bench.training --out bench_results/training.json
 
 reproduce: $(STAMP)
 	$(PY) experiments/reproduce.py

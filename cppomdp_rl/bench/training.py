@@ -1,0 +1,126 @@
+"""Training-loop benchmark: env slots/s in a robot and a sensor phase, gradient updates/s, and the
+network-only ceiling (the same forward and backward passes on random data: no env, no buffer,
+no logging) measured in the same run. Writes JSON.
+
+    python -m cppomdp_rl.bench.training --out bench_results/training.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+from pathlib import Path
+
+import torch
+from tensordict.nn import TensorDictSequential
+from torchrl.collectors import Collector
+
+from ..envs import CPPOMDPEnv, EnvConfig
+from ..envs.sensor_decision_env import SensorDecisionEnv
+from ..learners.dqn import DQNConfig, DQNLearner
+from ..senders import make_sender
+
+
+def loop_rate(env_cfg: EnvConfig, group: str, batches: int, num_envs: int, frames_per_env: int) -> dict:
+    torch.manual_seed(0)
+    dqn = DQNConfig(warmup=0)
+    robot = DQNLearner("robot", dqn, env_cfg)
+    sensors = DQNLearner("sensors", dqn, env_cfg)
+    env = CPPOMDPEnv(env_cfg, num_envs=num_envs, seed=0)
+    if group == "robot":
+        run_env, policy, learner = env, TensorDictSequential(robot.explore, sensors.greedy), robot
+    else:
+        run_env, policy, learner = SensorDecisionEnv(env, robot.greedy), sensors.explore, sensors
+    col = Collector(run_env, policy, frames_per_batch=num_envs * frames_per_env, total_frames=-1,
+                    auto_register_policy_transforms=False)
+    it = iter(col)
+    for _ in range(3):  # warm-up, and enough data for a batch
+        learner.add(next(it))
+        learner.update()
+    slots0 = run_env.slots if group == "sensors" else 0
+    t0, steps0, frames = time.perf_counter(), learner.grad_steps, 0
+    for _ in range(batches):
+        b = next(it)
+        frames += b.numel()
+        learner.add(b)
+        learner.update()
+    dt = time.perf_counter() - t0
+    col.shutdown()
+    slots = (run_env.slots - slots0) if group == "sensors" else frames
+    return {"seconds": dt, "env_slots_per_s": slots / dt, "decisions_per_s": frames / dt,
+            "grad_updates_per_s": (learner.grad_steps - steps0) / dt, "batches": batches,
+            "updates_per_batch": dqn.updates_per_batch, "batch_size": dqn.batch_size}
+
+
+def ceiling(env_cfg: EnvConfig, group: str, batches: int, num_envs: int, frames_per_env: int) -> float:
+    """Seconds per collector batch of the networks alone: acting forwards + the DQN updates."""
+    torch.manual_seed(0)
+    dqn = DQNConfig(warmup=0)
+    robot, sensors = DQNLearner("robot", dqn, env_cfg), DQNLearner("sensors", dqn, env_cfg)
+    N, G = env_cfg.N, env_cfg.n_sensors
+    rnet, snet = robot.greedy[0].module, sensors.greedy[0].module
+    learner_net = rnet if group == "robot" else snet
+    obs_r = torch.randint(0, 4, (num_envs, 4, N, N), dtype=torch.uint8)
+    obs_s = torch.randint(0, 4, (num_envs, G, 5, N, N), dtype=torch.uint8)
+    train_obs = (torch.randint(0, 4, (dqn.batch_size, 4, N, N), dtype=torch.uint8) if group == "robot"
+                 else torch.randint(0, 4, (dqn.batch_size, G, 5, N, N), dtype=torch.uint8))
+    opt = torch.optim.Adam(learner_net.parameters(), lr=1e-4, foreach=True)
+
+    def one_batch():
+        with torch.no_grad():
+            for _ in range(frames_per_env):
+                if group == "robot":
+                    rnet(obs_r)
+                    snet(obs_s)  # the frozen sender, as in the loop (learned sensors)
+                else:
+                    for _ in range(env_cfg.K_p):
+                        rnet(obs_r)
+                    snet(obs_s)
+        for _ in range(dqn.updates_per_batch):
+            q = learner_net(train_obs)
+            with torch.no_grad():
+                target = learner_net(train_obs).amax(-1)  # the target network's forward
+            loss = (q.amax(-1) - target).pow(2).mean()
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+
+    one_batch()
+    t0 = time.perf_counter()
+    for _ in range(batches):
+        one_batch()
+    return (time.perf_counter() - t0) / batches
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--task", default="muling")
+    ap.add_argument("--channel", default="centralized")
+    ap.add_argument("--batches", type=int, default=40)
+    ap.add_argument("--num-envs", type=int, default=32)
+    ap.add_argument("--frames-per-env", type=int, default=8)
+    ap.add_argument("--out", default="bench_results/training.json")
+    a = ap.parse_args(argv)
+    env_cfg = EnvConfig(task=a.task, channel=a.channel).validate()
+    rows = []
+    for group in ("robot", "sensors"):
+        r = loop_rate(env_cfg, group, a.batches, a.num_envs, a.frames_per_env)
+        c = ceiling(env_cfg, group, max(5, a.batches // 4), a.num_envs, a.frames_per_env)
+        r.update(group=group, network_only_s_per_batch=c, loop_s_per_batch=r["seconds"] / a.batches,
+                 fraction_of_ceiling=c / (r["seconds"] / a.batches))
+        rows.append(r)
+        print(f"{group:8s} phase: {r['env_slots_per_s']:9,.0f} env slots/s  {r['grad_updates_per_s']:6.1f} updates/s  "
+              f"loop {r['loop_s_per_batch'] * 1e3:6.1f} ms/batch, networks alone {c * 1e3:6.1f} ms/batch "
+              f"-> {r['fraction_of_ceiling']:.0%} of the ceiling", flush=True)
+    out = {"benchmark": "training", "task": a.task, "channel": a.channel, "num_envs": a.num_envs,
+           "frames_per_env": a.frames_per_env, "torch_threads": torch.get_num_threads(),
+           "machine": platform.processor() or platform.machine(), "torch": torch.__version__, "rows": rows}
+    Path(a.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(a.out).write_text(json.dumps(out, indent=2))
+    print(f"wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -85,7 +85,8 @@ def test_only_the_phase_group_changes(experiment, tmp_path, monkeypatch):
         assert isinstance(first, ClosestBlock)
     else:
         assert isinstance(first, Aloha) and first.p == pytest.approx(1 / cfg.env.G)
-    assert trainer.sender_for(trainer.phases[2], seed=0) is trainer.learners["sensors"].greedy
+    later = trainer.sender_for(trainer.phases[2], seed=0)  # the learned sensors, on comm-slot grids only
+    assert later.sender is trainer.learners["sensors"].greedy
 
 
 # ----------------------------------------------------------------------------- sensor reward

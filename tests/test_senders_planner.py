@@ -189,3 +189,27 @@ def test_oracle_planner_beats_random_robot(task):
     assert ok_rand.float().mean() < 0.5
     assert n_rand.float().median() == env.cfg.K
     assert n_plan.float().median() < 0.5 * n_rand.float().median()
+
+
+def test_comm_slots_only_runs_the_sender_on_comm_slot_grids_and_matches_it_there():
+    from cppomdp_rl import CPPOMDPEnv
+    from cppomdp_rl.senders import ClosestBlock
+    from cppomdp_rl.senders.base import CommSlotsOnly
+
+    env = CPPOMDPEnv(task="muling", channel="centralized", num_envs=16, seed=3)
+    td = env.reset()
+    for _ in range(3):  # desynchronise: some grids restart
+        td.update(env.full_action_spec.rand())
+        _, td = env.step_and_maybe_reset(td)
+    td.set(("sensors", "comm_slot"), (torch.arange(16) % 2 == 0)[:, None, None].expand(16, 1, 1))
+    calls = []
+
+    class Counting(ClosestBlock):
+        def choose(self, robot_obs, slot):
+            calls.append(robot_obs.shape[0])
+            return super().choose(robot_obs, slot)
+
+    full = ClosestBlock(env.cfg)(td.clone()).get(("sensors", "action"))
+    out = CommSlotsOnly(Counting(env.cfg))(td.clone()).get(("sensors", "action"))
+    assert calls == [8]
+    assert torch.equal(out[::2], full[::2]) and bool((out[1::2] == 0).all())

@@ -20,7 +20,7 @@ from torchrl.collectors import Collector
 from ..envs import CPPOMDPEnv, EnvConfig
 from ..envs.sensor_decision_env import SensorDecisionEnv
 from ..learners.dqn import DQNConfig, DQNLearner
-from ..senders import make_sender
+from ..senders.base import CommSlotsOnly
 
 
 def loop_rate(env_cfg: EnvConfig, group: str, batches: int, num_envs: int, frames_per_env: int) -> dict:
@@ -30,7 +30,7 @@ def loop_rate(env_cfg: EnvConfig, group: str, batches: int, num_envs: int, frame
     sensors = DQNLearner("sensors", dqn, env_cfg)
     env = CPPOMDPEnv(env_cfg, num_envs=num_envs, seed=0)
     if group == "robot":
-        run_env, policy, learner = env, TensorDictSequential(robot.explore, sensors.greedy), robot
+        run_env, policy, learner = env, TensorDictSequential(robot.explore, CommSlotsOnly(sensors.greedy)), robot
     else:
         run_env, policy, learner = SensorDecisionEnv(env, robot.greedy), sensors.explore, sensors
     col = Collector(run_env, policy, frames_per_batch=num_envs * frames_per_env, total_frames=-1,
@@ -73,7 +73,7 @@ def ceiling(env_cfg: EnvConfig, group: str, batches: int, num_envs: int, frames_
             for _ in range(frames_per_env):
                 if group == "robot":
                     rnet(obs_r)
-                    snet(obs_s)  # the frozen sender, as in the loop (learned sensors)
+                    snet(obs_s[: max(1, num_envs // env_cfg.K_p)])  # the frozen sender, on comm-slot grids
                 else:
                     for _ in range(env_cfg.K_p):
                         rnet(obs_r)

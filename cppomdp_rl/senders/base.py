@@ -74,3 +74,27 @@ def robot_xy(robot_obs: torch.Tensor) -> torch.Tensor:
     N = robot_obs.shape[-1]
     cell = robot_obs[:, 2].reshape(robot_obs.shape[0], -1).argmax(-1)
     return torch.stack([cell % N, cell // N], -1)
+
+
+class CommSlotsOnly(TensorDictModuleBase):
+    """Runs a sender only on the grids at a communication slot.
+
+    Elsewhere the env ignores the sensors' action, so a learned sender's networks need not run:
+    a K_p-fold saving on acting (9 networks per grid in DJCC). Other grids get action 0.
+    """
+
+    in_keys = [OBS, SLOT, ("sensors", "comm_slot")]
+    out_keys = [ACTION]
+
+    def __init__(self, sender: TensorDictModuleBase):
+        super().__init__()
+        self.sender = sender
+
+    def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
+        obs = tensordict.get(OBS)
+        action = torch.zeros(obs.shape[:2], dtype=torch.long, device=obs.device)
+        rows = tensordict.get(("sensors", "comm_slot"))[:, 0, 0].nonzero().squeeze(-1)
+        if rows.numel():
+            action[rows] = self.sender(tensordict.select(OBS, SLOT)[rows]).get(ACTION)
+        tensordict.set(ACTION, action)
+        return tensordict

@@ -24,6 +24,7 @@ from ..envs import CPPOMDPEnv
 from ..envs.sensor_decision_env import SensorDecisionEnv
 from ..learners.dqn import DQNLearner
 from ..senders import make_sender
+from ..senders.base import CommSlotsOnly
 from . import checkpoint
 from .rounds import Phase, schedule
 
@@ -87,7 +88,7 @@ class Trainer:
     def sender_for(self, phase: Phase, seed: int):
         s = self.cfg.strategy
         if phase.sensors_from == "learned":
-            return self.learners["sensors"].greedy
+            return CommSlotsOnly(self.learners["sensors"].greedy)
         kwargs = {"p": s.aloha_p} if s.sender == "aloha" else {}
         return make_sender(s.sender, self.cfg.env, seed=seed, **kwargs)
 

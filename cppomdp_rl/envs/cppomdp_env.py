@@ -37,7 +37,7 @@ from torchrl.envs import EnvBase
 
 from .channels import CHANNELS
 from .config import EnvConfig
-from .grid import FREE, UNKNOWN, Grid
+from .grid import FREE, OBSTACLE, UNKNOWN, Grid
 from .scenarios import SCENARIOS
 from .scenarios.base import same_cell
 
@@ -224,7 +224,7 @@ class CPPOMDPEnv(EnvBase):
         entering = self.map.gather(1, grid.cell_id(attempted.clamp(0, cfg.N - 1))[:, None]).squeeze(1)
         entering = torch.where(inside, entering, torch.zeros_like(entering))  # UNKNOWN off the map
         chi = self.scenario.progress(self.pos, attempted, action, self.vessel, entering)
-        moved = live & inside & (entering != 2)  # OBSTACLE
+        moved = live & inside & (entering != OBSTACLE)
         self.pos = torch.where(moved[:, None], attempted, self.pos)
         self.scenario.visit(self.pos, live)
         success = live & self.scenario.complete() & same_cell(self.pos, self.vessel)

@@ -20,10 +20,8 @@ class Grid:
     def __init__(self, N: int, blocks_per_side: int, v_l: float, device: torch.device):
         self.N, self.device = N, device
         ys, xs = torch.meshgrid(torch.arange(N, device=device), torch.arange(N, device=device), indexing="ij")
-        self.xs, self.ys = xs, ys  # [N, N]
+        self.xs = xs  # [N, N] column index of each cell
         cells = torch.stack([xs.flatten(), ys.flatten()], -1)  # [N*N, 2], cell id -> (x, y)
-        self.cell_xy = cells
-        self.cell_ids = torch.arange(N * N, device=device)
         d2 = ((cells[:, None, :] - cells[None, :, :]) ** 2).sum(-1).float()  # [N*N, N*N]
         self.fov = (d2 <= v_l * v_l + 1e-9).view(N * N, N, N)  # fov[c] = cells seen from c
         # The same field of view as a padded list of cell ids per position, so the step scatters
@@ -35,7 +33,6 @@ class Grid:
         self.fov_cells = torch.where(valid, seen, torch.arange(N * N, device=device)[:, None])  # [N*N, F]
         b = N // blocks_per_side
         block_of_cell = (ys // b) * blocks_per_side + (xs // b)  # [N, N], row-major from bottom-left
-        self.block_of_cell = block_of_cell
         C = blocks_per_side**2
         self.blocks = block_of_cell[None] == torch.arange(C, device=device)[:, None, None]  # [C, N, N]
         self.block_cells = self.blocks.flatten(1).nonzero()[:, 1].view(C, b * b)  # [C, b*b] cell ids

@@ -36,7 +36,11 @@ class SensorDecisionEnv(EnvBase):
         self.full_reward_spec = Composite(sensors=env.full_reward_spec["sensors"].clone(), shape=env.batch_size)
         self.full_done_spec = env.full_done_spec.clone()
         self._inner: TensorDictBase | None = None
-        self.slots = 0  # live robot slots stepped, for throughput accounting
+        self._slots = torch.zeros((), dtype=torch.long, device=env.device)  # live robot slots stepped
+
+    @property
+    def slots(self) -> int:
+        return int(self._slots)
 
     def _set_seed(self, seed: int | None):
         self.env.set_seed(seed)
@@ -56,7 +60,7 @@ class SensorDecisionEnv(EnvBase):
         td.set(("sensors", "action"), tensordict.get(("sensors", "action")))
         window = torch.zeros(self.env.B, self.env.G, 1, device=self.device)
         for _ in range(self.K_p):
-            self.slots += int((~self.env.done).sum())
+            self._slots += (~self.env.done).sum()  # a tensor: no device sync per slot
             self.robot_policy(td)
             nxt = self.env.step(td).get("next")
             window += nxt.get(("sensors", "reward"))  # frozen rows add 0 after their episode ends

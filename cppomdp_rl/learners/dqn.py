@@ -210,8 +210,4 @@ class DQNLearner:
         return self.greedy.state_dict()
 
 
-def n_params(module: torch.nn.Module) -> int:
-    return sum(p.numel() for p in module.parameters())
-
-
-__all__ = ["DQNConfig", "DQNLearner", "NonFiniteLoss", "n_params"]
+__all__ = ["DQNConfig", "DQNLearner", "NonFiniteLoss"]

@@ -53,9 +53,6 @@ class Scenario(abc.ABC):
     def stage(self, pos: torch.Tensor) -> torch.Tensor:
         """[B] float in [0, 1]: how far the mission has advanced (for sigma_schedule='progress')."""
 
-    def state_dict(self) -> dict[str, torch.Tensor]:
-        return {}
-
 
 # Points are [..., 2] (x, y). The helpers split coordinates before broadcasting: a broadcast over
 # a middle dimension with a trailing dimension of 2 takes PyTorch's slow path (10x on CPU).

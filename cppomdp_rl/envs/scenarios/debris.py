@@ -55,6 +55,3 @@ class Debris(Scenario):
 
     def stage(self, pos):
         return pos[:, 1].float() / (self.cfg.N - 1)
-
-    def state_dict(self):
-        return {"openings": self.openings}

@@ -62,6 +62,3 @@ class Muling(Scenario):
 
     def stage(self, pos):
         return (~self.active).sum(-1).float() / self.cfg.n_targets
-
-    def state_dict(self):
-        return {"targets": self.targets, "active": self.active}

@@ -16,6 +16,7 @@ from omegaconf import OmegaConf
 
 from .envs.config import EnvConfig
 from .learners.dqn import DQNConfig
+from .learners.networks import ROBOT_ONLY
 from .senders import SENDERS
 
 STRATEGIES = ("cjcc", "djcc", "cc", "rc", "oc")
@@ -83,6 +84,9 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     if s.learn_sensors:
         need(cfg.env.channel != "oracle", "strategy.learn_sensors", s.learn_sensors,
              "false with env.channel='oracle' (nothing to learn)")
+    if s.learn_sensors:
+        need(cfg.sensors.network not in ROBOT_ONLY, "sensors.network", cfg.sensors.network,
+             f"not one of {ROBOT_ONLY} (robot-only architectures)")
     cfg.env.validate()
     cfg.robot.validate("robot")
     cfg.sensors.validate("sensors")

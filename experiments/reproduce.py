@@ -1,11 +1,15 @@
 """Train and evaluate all ten settings and write the paper's table and Fig. 6 boxplots.
 
-    python experiments/reproduce.py [--budget fast] [--seeds 3] [--only cjcc_muling,...] [--extra key=value ...]
+    python experiments/reproduce.py [--budget laptop] [--seeds 3] [--jobs 2] [--only cjcc_muling,...]
+                                    [--extra key=value ...]
 
 Runs go to experiments/runs/<setting>_s<seed>/ (skipped when their results.json exists, so an
-interrupted reproduction continues); the summary goes to experiments/results/: summary.csv,
-summary.md (N_step mean, 5/25/50/75/95 percentiles and success per setting and seed, the oracle
-planner's row, the paper's medians beside them) and n_step_boxplot_<task>.png.
+interrupted reproduction continues), `--jobs` at a time with one torch thread each. The summary
+goes to experiments/results/: summary.csv, summary.md (N_step mean, 5/25/50/75/95 percentiles and
+success per setting and seed, the oracle planner's row, the paper's medians beside them),
+n_step_boxplot_<task>.png, PROVENANCE.md (command, commit, machine, wall time) and, per run,
+runs/<setting>_s<seed>/ with its config, results, figures and greedy policy weights: enough for
+`python -m cppomdp_rl.evaluate run_dir=experiments/results/runs/<setting>_s<seed>`.
 """
 
 from __future__ import annotations
@@ -13,8 +17,12 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import platform
+import shutil
 import subprocess
 import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -30,25 +38,57 @@ PAPER_MEDIAN = {  # Fig. 6 as the text reports it
 COLS = ("n_step_mean", "n_step_p5", "n_step_p25", "n_step_p50", "n_step_p75", "n_step_p95", "success_rate")
 
 
-def run_setting(name: str, seed: int, budget: str, extra: list[str]) -> Path:
+def run_setting(name: str, seed: int, budget: str, extra: list[str], threads: int) -> Path:
     run_dir = HERE / "runs" / f"{name}_s{seed}"
     if (run_dir / "results.json").is_file():
         return run_dir
     cmd = [sys.executable, "-m", "cppomdp_rl", f"+experiment={name}", f"budget={budget}", f"seed={seed}",
-           "progress=false", f"hydra.run.dir={run_dir}", *extra]
+           "progress=false", f"threads={threads}", f"hydra.run.dir={run_dir}", *extra]
     print("$", " ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True)
+    run_dir.parent.mkdir(exist_ok=True)
+    with open(run_dir.parent / f"{name}_s{seed}.log", "w") as log:
+        subprocess.run(cmd, check=True, stdout=log, stderr=subprocess.STDOUT)
+    print(f"done {name}_s{seed}", flush=True)
     return run_dir
+
+
+def keep(run_dir: Path, out: Path) -> None:
+    """The small artefacts of a run, for the repository (not the replay-buffer checkpoint)."""
+    dest = out / "runs" / run_dir.name
+    dest.mkdir(parents=True, exist_ok=True)
+    for f in ("config.yaml", "results.json", "n_step_test.npy"):
+        shutil.copy2(run_dir / f, dest / f)
+    (dest / "checkpoints").mkdir(exist_ok=True)
+    shutil.copy2(run_dir / "checkpoints" / "policy.pt", dest / "checkpoints" / "policy.pt")
+    if (run_dir / "figures").is_dir():
+        shutil.copytree(run_dir / "figures", dest / "figures", dirs_exist_ok=True)
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--budget", default="fast")
+    ap.add_argument("--budget", default="laptop")
+    ap.add_argument("--jobs", type=int, default=2, help="runs at a time (one torch thread each)")
     ap.add_argument("--seeds", type=int, default=3, help="seeds for CJCC and DJCC (benchmarks: 1)")
     ap.add_argument("--only", default="", help="comma-separated settings, e.g. cjcc_muling,cc_muling")
     ap.add_argument("--extra", nargs="*", default=[], help="more Hydra overrides for every run")
     a = ap.parse_args(argv)
     only = {s for s in a.only.split(",") if s}
+    unknown = only - {f"{s}_{t}" for s in STRATEGIES for t in TASKS}
+    if unknown:
+        ap.error(f"--only: unknown setting(s) {sorted(unknown)}")
+    if a.jobs < 1:
+        ap.error(f"--jobs={a.jobs} is invalid: must be >= 1")
+    todo = [(f"{st}_{task}", seed) for task in TASKS for st in STRATEGIES
+            if not only or f"{st}_{task}" in only
+            for seed in range(a.seeds if st in ("cjcc", "djcc") else 1)]
+    todo.sort(key=lambda r: r[0].split("_")[0] not in ("cjcc", "djcc"))  # long runs first
+    t0 = time.time()
+    threads = 1 if a.jobs > 1 else 0
+    with ThreadPoolExecutor(a.jobs) as pool:
+        dirs = dict(zip(todo, pool.map(lambda r: run_setting(*r, a.budget, a.extra, threads), todo)))
+    wall = time.time() - t0
+    out = HERE / "results"
+    out.mkdir(exist_ok=True)
     rows, series = [], {t: {} for t in TASKS}
     for task in TASKS:
         for strategy in STRATEGIES:
@@ -56,7 +96,8 @@ def main(argv=None) -> int:
             if only and name not in only:
                 continue
             for seed in range(a.seeds if strategy in ("cjcc", "djcc") else 1):
-                run_dir = run_setting(name, seed, a.budget, a.extra)
+                run_dir = dirs[(name, seed)]
+                keep(run_dir, out)
                 r = json.loads((run_dir / "results.json").read_text())
                 rows.append({"task": task, "strategy": strategy.upper(), "seed": seed,
                              **{c: r["evaluation"][c] for c in COLS},
@@ -68,8 +109,6 @@ def main(argv=None) -> int:
                     rows.append({"task": task, "strategy": "oracle planner", "seed": seed,
                                  **{c: r["oracle_planner"][c] for c in COLS}, "paper_median": "",
                                  "episodes_trained": 0, "train_wall_s": 0})
-    out = HERE / "results"
-    out.mkdir(exist_ok=True)
     with open(out / "summary.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
@@ -86,7 +125,16 @@ def main(argv=None) -> int:
     for task, s in series.items():
         if s:
             boxplot(s, out / f"n_step_boxplot_{task}.png", f"{task}: N_step on the test episodes")
-    print(f"wrote {out / 'summary.csv'}, {out / 'summary.md'} and the boxplots")
+    commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, cwd=HERE).stdout.strip()
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True, text=True,
+                           cwd=HERE).stdout.strip()
+    (out / "PROVENANCE.md").write_text(
+        f"command: `python experiments/reproduce.py {' '.join(argv if argv is not None else sys.argv[1:])}`\n\n"
+        f"commit: {commit}{' (with uncommitted changes)' if dirty else ''}\n\n"
+        f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
+        f"{__import__('os').cpu_count()} CPUs; jobs={a.jobs}\n\n"
+        f"wall time of the runs: {wall / 60:.1f} min (runs already finished before this call are not timed)\n")
+    print(f"wrote {out / 'summary.csv'}, {out / 'summary.md'}, PROVENANCE.md and the boxplots ({wall / 60:.1f} min)")
     return 0
 
 

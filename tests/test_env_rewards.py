@@ -261,3 +261,30 @@ def test_sigma_progress_schedule():
     env, td = muling((5, 5), [(5, 7), (1, 1)], [True, False], sigma_schedule="progress")
     out, _ = do_step(env, td, UP)
     assert reward(out) == pytest.approx(SIGMA * 1.5)  # one of two targets visited
+
+
+@pytest.mark.parametrize("task", ["debris", "muling"])
+def test_retreat_penalty_makes_back_and_forth_worthless(task):
+    """SPEC's σ pays a step toward the goal and the step back nothing: oscillating earns σ/2 per
+    slot. retreat_penalty (off by default) charges −σ for the way back, so the pair nets 0."""
+    for penalty, expected in ((False, [SIGMA, 0.0]), (True, [SIGMA, -SIGMA])):
+        if task == "debris":  # below the first wall's opening at x=7: right is toward it
+            env, td = debris((5, 0), [7, 0, 0])
+            env.cfg.retreat_penalty = penalty
+            moves = [RIGHT, LEFT]
+        else:  # one target left at (9, 5): right is toward it
+            env, td = muling((5, 5), [(9, 5), (1, 1)], [True, False], retreat_penalty=penalty)
+            moves = [RIGHT, LEFT]
+        got = []
+        for a in moves:
+            out, td = do_step(env, td, a)
+            got.append(reward(out))
+        assert got == pytest.approx(expected), (task, penalty)
+        assert env.pos.tolist() == [[5, 0] if task == "debris" else [5, 5]]
+
+
+def test_retreat_penalty_does_not_charge_a_blocked_move():
+    env, td = debris((4, 0), [7, 0, 0])
+    env.cfg.retreat_penalty = True
+    out, _ = do_step(env, td, UP)  # into the wall: stays, no σ, and no penalty
+    assert reward(out) == 0.0 and env.pos.tolist() == [[4, 0]]

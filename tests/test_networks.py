@@ -3,7 +3,7 @@
 import pytest
 import torch
 
-from cppomdp_rl.learners.networks import SensorQNet, robot_qnet
+from cppomdp_rl.learners.networks import EgoCentre, SensorQNet, robot_qnet
 
 
 def cells_seen(arch: str, N: int = 12) -> torch.Tensor:
@@ -24,7 +24,46 @@ def test_table1_literal_is_blind_beyond_row_and_column_6():
     assert bool(seen[:7, :7].all()) and not bool(seen[7:].any()) and not bool(seen[:, 7:].any())
 
 
-@pytest.mark.parametrize("arch", ["tiled", "table1", "text"])
+@pytest.mark.parametrize("width", [16, 64])
+def test_width_sets_the_conv_channels_and_keeps_every_cell(width):
+    net = robot_qnet("tiled", 4, 100, width=width)
+    assert net[1][0].out_channels == width
+    assert net(torch.zeros(2, 4, 12, 12, dtype=torch.uint8)).shape == (2, 4)
+
+
+def robot_obs(robot, vessel, targets=(), N=12):
+    x = torch.zeros(1, 4, N, N)
+    x[0, 0] = 1.0  # belief: free
+    for tx, ty in targets:
+        x[0, 0, ty, tx] = 3.0
+    x[0, 2, robot[1], robot[0]] = 1
+    x[0, 3, vessel[1], vessel[0]] = 1
+    return x
+
+
+def test_ego_centre_puts_the_robot_in_the_middle_and_keeps_offsets():
+    N = 12
+    for robot in [(0, 0), (11, 0), (5, 7), (11, 11)]:
+        out = EgoCentre(N)(robot_obs(robot, vessel=(4, 11), targets=[(9, 3)]))[0]
+        c = N - 1
+        assert out.shape == (4, 2 * N - 1, 2 * N - 1)
+        # the on-map mask is exactly the N×N map, shifted so the robot sits at the centre
+        mask = out[2]
+        assert int(mask.sum()) == N * N and mask[c, c] == 1
+        assert mask[c - robot[1], c - robot[0]] == 1 and mask[c - robot[1] + N - 1, c - robot[0] + N - 1] == 1
+        vy, vx = (out[3] == 1).nonzero()[0].tolist()
+        assert (vx - c, vy - c) == (4 - robot[0], 11 - robot[1])  # the vessel's offset from the robot
+        ty, tx = (out[0] == 3).nonzero()[0].tolist()
+        assert (tx - c, ty - c) == (9 - robot[0], 3 - robot[1])
+        assert float(out[0][mask == 0].abs().sum()) == 0.0  # off the map: nothing
+
+
+def test_ego_is_for_the_robot_only():
+    with pytest.raises(ValueError, match=r"sensors\.network='ego'"):
+        SensorQNet("ego", 9, 2, 100)
+
+
+@pytest.mark.parametrize("arch", ["tiled", "table1", "text", "mlp"])
 @pytest.mark.parametrize("share", [False, True])
 def test_sensor_network_shapes_and_independence(arch, share):
     net = SensorQNet(arch, 9, 2, 100, share_params=share)

@@ -1,6 +1,6 @@
 # @package _global_
-# The default: one experiment in about 10 minutes on a 2-core CPU, for the slowest setting (DJCC);
-# measured: cjcc_muling 5 min 44 s, djcc_muling ~11 min (README).
+# The default (`make run`): one experiment in minutes on a 2-core CPU. Same learner and reward
+# choices as budget=laptop (see there and the README), two rounds, 2 000 test episodes.
 budget:
   name: fast
   robot_episodes: 1500
@@ -11,3 +11,10 @@ budget:
   frames_per_env: 8
   checkpoint_every: 500
   eval_envs: 500
+env:
+  retreat_penalty: true
+robot:
+  width: 32
+  updates_per_batch: 8
+sensors:
+  width: 32

@@ -26,6 +26,9 @@ class EnvConfig:
     rho: float = 10.0  # final reward (Sec. V-B; Table II says 1.0)
     sigma: float = 0.22  # intermediate reward (Table II)
     sigma_schedule: str = "constant"  # "progress": sigma grows as the mission advances (Sec. V-B)
+    # −σ for a move whose reverse would earn σ (χ of the way back), so a back-and-forth pair nets 0.
+    # Not in the paper (off = SPEC): its σ pays a robot that steps toward a goal and back forever.
+    retreat_penalty: bool = False
     eta: float = 1.0  # collision penalty per colliding transmitter
     n_targets: int = 2  # data muling
     drift_power: float = 2.0  # P(z') ∝ (N - |z' - z|)^drift_power for openings and targets

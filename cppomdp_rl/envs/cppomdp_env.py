@@ -225,11 +225,17 @@ class CPPOMDPEnv(EnvBase):
         entering = torch.where(inside, entering, torch.zeros_like(entering))  # UNKNOWN off the map
         chi = self.scenario.progress(self.pos, attempted, action, self.vessel, entering)
         moved = live & inside & (entering != OBSTACLE)
+        if cfg.retreat_penalty:  # χ of the reverse move from the new cell, in the same slot-k state
+            here = self.map.gather(1, grid.cell_id(self.pos)[:, None]).squeeze(1)
+            back = self.scenario.progress(attempted, self.pos, action ^ 1, self.vessel, here)  # MOVES pairs ±
+            chi_net = chi.float() - (moved & back).float()
+        else:
+            chi_net = chi.float()
         self.pos = torch.where(moved[:, None], attempted, self.pos)
         self.scenario.visit(self.pos, live)
         success = live & self.scenario.complete() & same_cell(self.pos, self.vessel)
         sigma = cfg.sigma * (1 + self.scenario.stage(self.pos)) if cfg.sigma_schedule == "progress" else cfg.sigma
-        reward = torch.where(success, cfg.rho, torch.where(chi & live, sigma, 0.0)).float()
+        reward = torch.where(success, cfg.rho, torch.where(live, sigma * chi_net, 0.0)).float()
 
         # 2. The map of slot k+1.
         self.k = self.k + live.long()

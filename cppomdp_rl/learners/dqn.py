@@ -15,6 +15,7 @@ import torch
 from tensordict import TensorDict, TensorDictBase
 from tensordict.nn import TensorDictModule, TensorDictSequential
 from torchrl.data import Categorical, LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.data.postprocs import MultiStep
 from torchrl.modules import EGreedyModule, QValueModule
 from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate, ValueEstimators
 
@@ -27,9 +28,11 @@ GROUPS = ("robot", "sensors")
 @dataclass
 class DQNConfig:
     network: str = "tiled"  # "tiled" (Table I, every cell seen), "table1" (SPEC, literal), "text"
+    width: int = 64  # conv channels (Table I: 64); 32 trains ~2.7x faster on a CPU
     share_params: bool = False  # sensors only: one network for all buoys, with an agent-id input
     lr: float = 1e-3  # Table II's ζ = 1e-5 is budget=paper's; short budgets need a larger step
     gamma: float = 0.95  # Table II's λ; for the sensors, per decision (K_p slots)
+    n_steps: int = 1  # robot only: n-step TD targets (1 = the paper's one-step DQN)
     double_dqn: bool = False
     loss_function: str = "l2"  # "l2" | "smooth_l1" | "l1"
     batch_size: int = 128
@@ -52,7 +55,11 @@ class DQNConfig:
                 raise ValueError(f"{name}.{key}={getattr(self, key)!r} is invalid: must be {allowed}")
 
         need(self.network in ARCHITECTURES, "network", f"one of {ARCHITECTURES}")
+        need(self.width >= 1, "width", ">= 1")
         need(self.lr > 0, "lr", "> 0")
+        need(isinstance(self.n_steps, int) and self.n_steps >= 1, "n_steps", "an integer >= 1")
+        if name == "sensors":  # a buoy's step already spans K_p slots; its reward is per buoy
+            need(self.n_steps == 1, "n_steps", "1 for the sensors")
         need(0 <= self.gamma <= 1, "gamma", "in [0, 1]")
         need(self.loss_function in ("l2", "smooth_l1", "l1"), "loss_function", "'l2', 'smooth_l1' or 'l1'")
         need(self.batch_size >= 1, "batch_size", ">= 1")
@@ -92,9 +99,9 @@ class DQNLearner:
     def _net(self) -> torch.nn.Module:
         c, e = self.cfg, self.env_cfg
         if self.group == "robot":
-            return robot_qnet(c.network, 4, e.aoi_max, N=e.N, block=e.block)
+            return robot_qnet(c.network, 4, e.aoi_max, N=e.N, block=e.block, width=c.width)
         return SensorQNet(c.network, e.n_sensors, self.n_actions, e.aoi_max, share_params=c.share_params,
-                          N=e.N, block=e.block)
+                          N=e.N, block=e.block, width=c.width)
 
     def _build(self):
         c, k = self.cfg, self.keys
@@ -122,6 +129,12 @@ class DQNLearner:
         self.buffer = TensorDictReplayBuffer(
             storage=LazyTensorStorage(c.buffer_size, device=self.device), batch_size=c.batch_size
         )
+        self.multistep = None
+        if c.n_steps > 1:
+            g = self.group
+            self.multistep = MultiStep(gamma=c.gamma, n_steps=c.n_steps)
+            self.multistep.done_key, self.multistep.mask_key = (g, "done"), None
+            self.multistep.done_keys, self.multistep.reward_keys = [(g, "done"), (g, "terminated")], [(g, "reward")]
         self.grad_steps = 0
 
     def reset_parameters(self):
@@ -158,7 +171,25 @@ class DQNLearner:
         for flag in ("done", "terminated"):
             out.set(("next", g, flag), batch.get(("next", flag)).unsqueeze(-2).expand(reward_shape)
                     if len(self.shape) else batch.get(("next", flag)))
+        if self.multistep is not None:
+            out = self._n_step(out)
         return out.reshape(-1)
+
+    def _n_step(self, out: TensorDictBase) -> TensorDictBase:
+        """[envs, time] one-step transitions → n-step ones (TorchRL's MultiStep: reward sums,
+        shifted next observation, `steps_to_next_obs` for γ^n in the TD0 estimator).
+
+        MultiStep shifts the next observation but not the done flags: a window that ends at a
+        terminal slot would bootstrap from the terminal observation. The flags are gathered here
+        from the window's last slot."""
+        g = self.group
+        flags = {f: out.get(("next", g, f)) for f in ("done", "terminated")}
+        out = self.multistep(out)
+        steps = out.get("steps_to_next_obs")
+        last = (torch.arange(steps.shape[-1], device=steps.device) + steps - 1)[..., None]  # [E, T, 1]
+        for f, v in flags.items():
+            out.set(("next", g, f), v.gather(-2, last))
+        return out.exclude("gamma", "nonterminal", ("next", "original_reward"))
 
     def add(self, batch: TensorDictBase) -> int:
         data = self.transitions(batch).to(self.device)

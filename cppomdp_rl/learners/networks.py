@@ -10,6 +10,12 @@ cell reaches the output. `text` is the text's "four convolutional layers followe
 connected layers": conv 3×3 s1,s1,s2,s2 → 64 (12 → 12 → 12 → 6 → 3), linear 576 → 64, ReLU,
 linear 64 → |A|.
 
+Two cheaper families, for CPU budgets (a conv step costs ~7× an MLP step on this CPU: README):
+`mlp` flattens the map into an MLP (256, 256); `ego` (robot only) first re-centres the map on the
+robot (`EgoCentre`: a (2N−1)×(2N−1) canvas, one channel marking on-map cells in place of the now
+constant robot one-hot), then the same MLP. Moving toward a target is then the same input→action
+map wherever the robot is, which the absolute-coordinate networks must learn once per position.
+
 Observations arrive as uint8; `ObsScale` turns them into floats in [0, 1] per channel (belief /3,
 AoI / its cap, one-hots as they are), so replay storage stays compact.
 """
@@ -20,7 +26,8 @@ import torch
 from torch import nn
 from torchrl.modules import MLP, ConvNet, MultiAgentConvNet, MultiAgentMLP
 
-ARCHITECTURES = ("tiled", "table1", "text")
+ARCHITECTURES = ("tiled", "table1", "text", "mlp", "ego")
+ROBOT_ONLY = ("ego",)  # needs the robot one-hot; a sensor acts on absolute blocks
 
 
 class ObsScale(nn.Module):
@@ -32,15 +39,46 @@ class ObsScale(nn.Module):
         return obs.float() * self.scale
 
 
-def _conv_kwargs(arch: str, in_ch: int, N: int, block: int = 4) -> tuple[dict, int]:
+class EgoCentre(nn.Module):
+    """[*, 4, N, N] robot observation → [*, 4, 2N−1, 2N−1] centred on the robot.
+
+    Channels out: belief, AoI, on-map mask, vessel one-hot. Written by hand because no library
+    layer re-centres a batch of maps on a per-sample position; it is one gather, no loop.
+    """
+
+    def __init__(self, N: int):
+        super().__init__()
+        self.N = N
+        self.register_buffer("offsets", torch.arange(2 * N - 1) - (N - 1))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        N, lead = self.N, x.shape[:-3]
+        x = x.reshape(-1, 4, N * N)
+        pos = x[:, 2].argmax(-1)
+        ry, rx = pos // N, pos % N
+        ys, xs = ry[:, None] + self.offsets, rx[:, None] + self.offsets  # [b, 2N-1]
+        valid = ((ys >= 0) & (ys < N))[:, :, None] & ((xs >= 0) & (xs < N))[:, None, :]
+        idx = (ys.clamp(0, N - 1) * N)[:, :, None] + xs.clamp(0, N - 1)[:, None, :]  # [b, 2N-1, 2N-1]
+        src = torch.stack([x[:, 0], x[:, 1], x[:, 3]], 1)
+        out = src.gather(-1, idx.flatten(1)[:, None].expand(-1, 3, -1)).view(-1, 3, 2 * N - 1, 2 * N - 1)
+        valid = valid.to(out.dtype)
+        out = torch.cat([out[:, :2] * valid[:, None], valid[:, None], out[:, 2:] * valid[:, None]], 1)
+        return out.view(*lead, 4, 2 * N - 1, 2 * N - 1)
+
+
+MLP_CELLS = [256, 256]
+
+
+def _conv_kwargs(arch: str, in_ch: int, N: int, block: int = 4, width: int = 64) -> tuple[dict, int]:
     """ConvNet arguments and the flattened feature size they give on an N×N input."""
+    w = width
     if arch == "tiled":
-        kw = dict(num_cells=[64, 64, 64], kernel_sizes=[3, block, 3], strides=[1, block, 1], paddings=[1, 0, 0],
+        kw = dict(num_cells=[w, w, w], kernel_sizes=[3, block, 3], strides=[1, block, 1], paddings=[1, 0, 0],
                   activation_class=nn.ReLU)
     elif arch == "table1":
-        kw = dict(num_cells=[64, 64, 64], kernel_sizes=3, strides=[1, 4, 4], paddings=1, activation_class=nn.ReLU)
+        kw = dict(num_cells=[w, w, w], kernel_sizes=3, strides=[1, 4, 4], paddings=1, activation_class=nn.ReLU)
     elif arch == "text":
-        kw = dict(num_cells=[64, 64, 64, 64], kernel_sizes=3, strides=[1, 1, 2, 2], paddings=1, activation_class=nn.ReLU)
+        kw = dict(num_cells=[w, w, w, w], kernel_sizes=3, strides=[1, 1, 2, 2], paddings=1, activation_class=nn.ReLU)
     else:
         raise ValueError(f"network={arch!r} is unknown: choose one of {ARCHITECTURES}")
     side, n = N, len(kw["num_cells"])
@@ -48,7 +86,7 @@ def _conv_kwargs(arch: str, in_ch: int, N: int, block: int = 4) -> tuple[dict, i
     ps = kw["paddings"] if isinstance(kw["paddings"], list) else [kw["paddings"]] * n
     for k, st, p in zip(ks, kw["strides"], ps):
         side = (side + 2 * p - k) // st + 1
-    return dict(in_features=in_ch, **kw), 64 * side * side
+    return dict(in_features=in_ch, **kw), w * side * side
 
 
 def _head_cells(arch: str) -> list[int]:
@@ -59,9 +97,14 @@ def channel_scales(in_ch: int, aoi_max: int) -> list[float]:
     return [1 / 3, 1 / aoi_max, 1.0, 1.0, 1 / 3][:in_ch]
 
 
-def robot_qnet(arch: str, n_actions: int, aoi_max: int, N: int = 12, block: int = 4) -> nn.Module:
+def robot_qnet(arch: str, n_actions: int, aoi_max: int, N: int = 12, block: int = 4, width: int = 64) -> nn.Module:
     """[*, 4, N, N] uint8 → [*, n_actions] Q-values."""
-    conv, flat = _conv_kwargs(arch, 4, N, block)
+    if arch in ("mlp", "ego"):
+        side = 2 * N - 1 if arch == "ego" else N
+        layers = [ObsScale(channel_scales(4, aoi_max))] + ([EgoCentre(N)] if arch == "ego" else [])
+        return nn.Sequential(*layers, nn.Flatten(-3), MLP(in_features=4 * side * side, out_features=n_actions,
+                                                          num_cells=MLP_CELLS, activation_class=nn.ReLU))
+    conv, flat = _conv_kwargs(arch, 4, N, block, width)
     return nn.Sequential(
         ObsScale(channel_scales(4, aoi_max)),
         ConvNet(**conv),
@@ -78,15 +121,24 @@ class SensorQNet(nn.Module):
     """
 
     def __init__(self, arch: str, n_agents: int, n_actions: int, aoi_max: int, share_params: bool = False,
-                 N: int = 12, block: int = 4):
+                 N: int = 12, block: int = 4, width: int = 64):
         super().__init__()
-        conv, flat = _conv_kwargs(arch, 5, N, block)
-        conv.pop("in_features")
+        if arch in ROBOT_ONLY:
+            raise ValueError(f"sensors.network={arch!r} is for the robot only: choose one of "
+                             f"{tuple(a for a in ARCHITECTURES if a not in ROBOT_ONLY)}")
+        self.share_params, self.n_agents = share_params, n_agents
         self.scale = ObsScale(channel_scales(5, aoi_max))
+        extra = n_agents if share_params else 0
+        if arch == "mlp":
+            self.conv = nn.Flatten(-3)
+            self.head = MultiAgentMLP(n_agent_inputs=5 * N * N + extra, n_agent_outputs=n_actions, n_agents=n_agents,
+                                      centralized=False, share_params=share_params, depth=len(MLP_CELLS),
+                                      num_cells=MLP_CELLS, activation_class=nn.ReLU)
+            return
+        conv, flat = _conv_kwargs(arch, 5, N, block, width)
+        conv.pop("in_features")
         self.conv = MultiAgentConvNet(n_agents=n_agents, centralized=False, share_params=share_params,
                                       in_features=5, **conv)
-        self.share_params, self.n_agents = share_params, n_agents
-        extra = n_agents if share_params else 0
         self.head = MultiAgentMLP(n_agent_inputs=flat + extra, n_agent_outputs=n_actions, n_agents=n_agents,
                                   centralized=False, share_params=share_params, depth=len(_head_cells(arch)),
                                   num_cells=_head_cells(arch) or 1, activation_class=nn.ReLU)

@@ -38,6 +38,7 @@ class BudgetConfig:
     sensor_episodes: int = 750  # N_train^g per sensor phase
     n_rounds: int = 2  # N_round
     n_test: int = 2_000  # N_test greedy test episodes
+    planner_n_test: int = 0  # test episodes of the oracle planner's reference row; 0 means n_test
     num_envs: int = 32  # grids stepped together by the collector
     frames_per_env: int = 8  # collector batch = num_envs × frames_per_env steps
     checkpoint_every: int = 500  # episodes between checkpoints within a phase
@@ -92,6 +93,7 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     cfg.sensors.validate("sensors")
     for key in ("robot_episodes", "n_test", "num_envs", "frames_per_env", "checkpoint_every", "eval_envs"):
         need(getattr(b, key) >= 1, f"budget.{key}", getattr(b, key), ">= 1")
+    need(b.planner_n_test >= 0, "budget.planner_n_test", b.planner_n_test, ">= 0 (0 means n_test)")
     need(b.sensor_episodes >= 0, "budget.sensor_episodes", b.sensor_episodes, ">= 0")
     need(b.n_rounds >= 1, "budget.n_rounds", b.n_rounds, ">= 1")
     need(cfg.device == "cpu" or cfg.device.startswith("cuda"), "device", cfg.device, "'cpu' or 'cuda[:i]'")

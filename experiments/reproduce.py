@@ -43,7 +43,10 @@ def run_setting(name: str, seed: int, budget: str, extra: list[str], threads: in
     if (run_dir / "results.json").is_file():
         return run_dir
     cmd = [sys.executable, "-m", "cppomdp_rl", f"+experiment={name}", f"budget={budget}", f"seed={seed}",
-           "progress=false", f"threads={threads}", f"hydra.run.dir={run_dir}", *extra]
+           "progress=false", f"threads={threads}", f"hydra.run.dir={run_dir}"]
+    if name.startswith("oc_"):  # the summary's oracle-planner row comes from the OC runs
+        cmd.append("budget.planner_n_test=0")
+    cmd += extra
     print("$", " ".join(cmd), flush=True)
     run_dir.parent.mkdir(exist_ok=True)
     with open(run_dir.parent / f"{name}_s{seed}.log", "w") as log:

@@ -69,6 +69,7 @@ def test_out_of_range_value_exits_2_naming_the_key(override, tmp_path):
     ("env.channel=oracle", "strategy.learn_sensors"),  # learning sensors on a channel with nothing to send
     ("sensors.network=ego", "sensors.network"), ("robot.width=0", "robot.width"),
     ("sensors.n_steps=2", "sensors.n_steps"), ("robot.n_steps=0", "robot.n_steps"),
+    ("budget.planner_n_test=-1", "budget.planner_n_test"),
 ])
 def test_validate_names_the_key(override, key):
     with pytest.raises(ValueError, match=rf"^{key}="):

@@ -60,7 +60,8 @@ def run_experiment(cfg: TrainConfig, run_dir: Path) -> dict:
     robot = trainer.learners["robot"].greedy
     t1 = time.perf_counter()
     learned = evaluate(cfg.env, robot, trainer.final_sender(eval_seed), b.n_test, b.eval_envs, eval_seed, cfg.device)
-    planner = evaluate(cfg.env, "oracle", trainer.final_sender(eval_seed), b.n_test, b.eval_envs, eval_seed, cfg.device)
+    planner = evaluate(cfg.env, "oracle", trainer.final_sender(eval_seed), b.planner_n_test or b.n_test, b.eval_envs,
+                       eval_seed, cfg.device)
     eval_wall = time.perf_counter() - t1
 
     result = {

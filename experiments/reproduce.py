@@ -129,11 +129,12 @@ def main(argv=None) -> int:
         if s:
             boxplot(s, out / f"n_step_boxplot_{task}.png", f"{task}: N_step on the test episodes")
     commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, cwd=HERE).stdout.strip()
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True, text=True,
-                           cwd=HERE).stdout.strip()
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", "cppomdp_rl", "conf",
+                            "experiments/reproduce.py", "pyproject.toml"], capture_output=True, text=True,
+                           cwd=HERE.parent).stdout.strip()  # what can change a result; docs and tests cannot
     (out / "PROVENANCE.md").write_text(
         f"command: `python experiments/reproduce.py {' '.join(argv if argv is not None else sys.argv[1:])}`\n\n"
-        f"commit: {commit}{' (with uncommitted changes)' if dirty else ''}\n\n"
+        f"commit: {commit}{' (with uncommitted changes to the code or configs)' if dirty else ''}\n\n"
         f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
         f"{__import__('os').cpu_count()} CPUs; jobs={a.jobs}\n\n"
         f"wall time of the runs: {wall / 60:.1f} min (runs already finished before this call are not timed)\n")

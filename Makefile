@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 run: $(STAMP)
-	$(PY) -m cppomdp_rl +experiment=cjcc_muling
+	$(PY) -m cppomdp_rl +experiment=cjcc_debris
 
 test: $(STAMP)
 	$(PY) -m pytest tests

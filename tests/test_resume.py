@@ -79,10 +79,11 @@ def test_resume_after_signal_mid_chunk_matches_uninterrupted(signal_at_batch, tm
             os.kill(os.getpid(), signal.SIGINT)  # the trainer's handler turns it into stop_requested
 
     monkeypatch.setattr(Trainer, "log_batch", log_batch)
+    before = signal.getsignal(signal.SIGINT)  # SIG_IGN when the test runner was started in the background
     with pytest.raises(Interrupted):
         run_experiment(cfg, run_dir)
     monkeypatch.setattr(Trainer, "log_batch", original)
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # the trainer restored it
+    assert signal.getsignal(signal.SIGINT) is before  # the trainer restored it
     assert not (run_dir / "results.json").exists()
 
     run_experiment(dataclasses.replace(cfg, resume=str(run_dir)), tmp_path / "unused")

@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import os
 import platform
 import shutil
 import subprocess
@@ -81,37 +82,33 @@ def main(argv=None) -> int:
         ap.error(f"--only: unknown setting(s) {sorted(unknown)}")
     if a.jobs < 1:
         ap.error(f"--jobs={a.jobs} is invalid: must be >= 1")
-    todo = [(f"{st}_{task}", seed) for task in TASKS for st in STRATEGIES
-            if not only or f"{st}_{task}" in only
-            for seed in range(a.seeds if st in ("cjcc", "djcc") else 1)]
-    todo.sort(key=lambda r: r[0].split("_")[0] not in ("cjcc", "djcc"))  # long runs first
+    settings = [(task, st, seed) for task in TASKS for st in STRATEGIES
+                if not only or f"{st}_{task}" in only
+                for seed in range(a.seeds if st in ("cjcc", "djcc") else 1)]  # the summary's order
+    longest_first = sorted(settings, key=lambda r: r[1] not in ("cjcc", "djcc"))
     t0 = time.time()
     threads = 1 if a.jobs > 1 else 0
     with ThreadPoolExecutor(a.jobs) as pool:
-        dirs = dict(zip(todo, pool.map(lambda r: run_setting(*r, a.budget, a.extra, threads), todo)))
+        dirs = dict(zip(longest_first, pool.map(
+            lambda r: run_setting(f"{r[1]}_{r[0]}", r[2], a.budget, a.extra, threads), longest_first)))
     wall = time.time() - t0
     out = HERE / "results"
     out.mkdir(exist_ok=True)
     rows, series = [], {t: {} for t in TASKS}
-    for task in TASKS:
-        for strategy in STRATEGIES:
-            name = f"{strategy}_{task}"
-            if only and name not in only:
-                continue
-            for seed in range(a.seeds if strategy in ("cjcc", "djcc") else 1):
-                run_dir = dirs[(name, seed)]
-                keep(run_dir, out)
-                r = json.loads((run_dir / "results.json").read_text())
-                rows.append({"task": task, "strategy": strategy.upper(), "seed": seed,
-                             **{c: r["evaluation"][c] for c in COLS},
-                             "paper_median": PAPER_MEDIAN[(task, strategy)],
-                             "episodes_trained": sum(p["episodes"] for p in r["phases"]),
-                             "train_wall_s": round(r["train_wall_s"])})
-                series[task].setdefault(strategy.upper(), []).extend(np.load(run_dir / "n_step_test.npy").tolist())
-                if strategy == "oc" and seed == 0:
-                    rows.append({"task": task, "strategy": "oracle planner", "seed": seed,
-                                 **{c: r["oracle_planner"][c] for c in COLS}, "paper_median": "",
-                                 "episodes_trained": 0, "train_wall_s": 0})
+    for task, strategy, seed in settings:
+        run_dir = dirs[(task, strategy, seed)]
+        keep(run_dir, out)
+        r = json.loads((run_dir / "results.json").read_text())
+        rows.append({"task": task, "strategy": strategy.upper(), "seed": seed,
+                     **{c: r["evaluation"][c] for c in COLS},
+                     "paper_median": PAPER_MEDIAN[(task, strategy)],
+                     "episodes_trained": sum(p["episodes"] for p in r["phases"]),
+                     "train_wall_s": round(r["train_wall_s"])})
+        series[task].setdefault(strategy.upper(), []).extend(np.load(run_dir / "n_step_test.npy").tolist())
+        if strategy == "oc" and seed == 0:
+            rows.append({"task": task, "strategy": "oracle planner", "seed": seed,
+                         **{c: r["oracle_planner"][c] for c in COLS}, "paper_median": "",
+                         "episodes_trained": 0, "train_wall_s": 0})
     with open(out / "summary.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
@@ -136,7 +133,7 @@ def main(argv=None) -> int:
         f"command: `python experiments/reproduce.py {' '.join(argv if argv is not None else sys.argv[1:])}`\n\n"
         f"commit: {commit}{' (with uncommitted changes to the code or configs)' if dirty else ''}\n\n"
         f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
-        f"{__import__('os').cpu_count()} CPUs; jobs={a.jobs}\n\n"
+        f"{os.cpu_count()} CPUs; jobs={a.jobs}\n\n"
         f"wall time of the runs: {wall / 60:.1f} min (runs already finished before this call are not timed)\n")
     print(f"wrote {out / 'summary.csv'}, {out / 'summary.md'}, PROVENANCE.md and the boxplots ({wall / 60:.1f} min)")
     return 0

@@ -225,12 +225,11 @@ class CPPOMDPEnv(EnvBase):
         entering = torch.where(inside, entering, torch.zeros_like(entering))  # UNKNOWN off the map
         chi = self.scenario.progress(self.pos, attempted, action, self.vessel, entering)
         moved = live & inside & (entering != OBSTACLE)
+        chi_net = chi.float()
         if cfg.retreat_penalty:  # χ of the reverse move from the new cell, in the same slot-k state
             here = self.map.gather(1, grid.cell_id(self.pos)[:, None]).squeeze(1)
             back = self.scenario.progress(attempted, self.pos, action ^ 1, self.vessel, here)  # MOVES pairs ±
-            chi_net = chi.float() - (moved & back).float()
-        else:
-            chi_net = chi.float()
+            chi_net = chi_net - (moved & back).float()
         self.pos = torch.where(moved[:, None], attempted, self.pos)
         self.scenario.visit(self.pos, live)
         success = live & self.scenario.complete() & same_cell(self.pos, self.vessel)

@@ -91,6 +91,10 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     cfg.env.validate()
     cfg.robot.validate("robot")
     cfg.sensors.validate("sensors")
+    for group, n in (("robot", 4), ("sensors", cfg.env.sensor_actions)):
+        probs = getattr(cfg, group).explore_probs
+        need(probs is None or len(probs) == n, f"{group}.explore_probs", probs,
+             f"null or {n} probabilities, one per {group} action")
     for key in ("robot_episodes", "n_test", "num_envs", "frames_per_env", "checkpoint_every", "eval_envs"):
         need(getattr(b, key) >= 1, f"budget.{key}", getattr(b, key), ">= 1")
     need(b.planner_n_test >= 0, "budget.planner_n_test", b.planner_n_test, ">= 0 (0 means n_test)")

@@ -70,6 +70,8 @@ def test_out_of_range_value_exits_2_naming_the_key(override, tmp_path):
     ("sensors.network=ego", "sensors.network"), ("robot.width=0", "robot.width"),
     ("sensors.n_steps=2", "sensors.n_steps"), ("robot.n_steps=0", "robot.n_steps"),
     ("budget.planner_n_test=-1", "budget.planner_n_test"),
+    ("sensors.explore_probs=[0.5,0.25,0.25]", "sensors.explore_probs"),
+    ("robot.explore_probs=[0.5,0.6]", "robot.explore_probs"),
 ])
 def test_validate_names_the_key(override, key):
     with pytest.raises(ValueError, match=rf"^{key}="):

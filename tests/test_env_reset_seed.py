@@ -44,6 +44,25 @@ def test_partial_reset_touches_only_masked_rows(task, channel):
     assert not out["done"].any()
 
 
+@pytest.mark.parametrize("task,channel", [("debris", "centralized"), ("muling", "distributed")])
+def test_outputs_already_returned_are_never_written(task, channel):
+    """The belief/AoI live in the observation buffer and a partial reset skips TorchRL's in-place
+    masked merge: a transition a caller holds (e.g. a trajectory's terminal observation) must stay
+    exactly what it was through later steps and resets."""
+    B = 6
+    env = make_env(task, channel, B=B, seed=4)
+    gen = torch.Generator().manual_seed(2)
+    td = advance(env, env.reset(), 3, gen)
+    held = env.step(td.update(rand_actions(env, gen)))  # (o, a, o') the caller keeps
+    copy = held.clone()
+    nxt = advance(env, step_mdp(held), 2, gen)
+    nxt.set("_reset", torch.tensor([True, False, True, False, False, True])[:, None])
+    nxt = env.reset(nxt)
+    advance(env, nxt, 4, gen)
+    for key in copy.keys(include_nested=True, leaves_only=True):
+        assert (held.get(key) == copy.get(key)).all(), key
+
+
 def test_partial_reset_of_done_rows_via_step_and_maybe_reset():
     env = make_env("muling", "distributed", B=4, seed=3, K=10, K_p=5)
     gen = torch.Generator().manual_seed(1)

@@ -3,6 +3,8 @@
 import pytest
 import torch
 
+from torchrl.modules import MultiAgentConvNet
+
 from cppomdp_rl.learners.networks import EgoCentre, SensorQNet, robot_qnet
 
 
@@ -82,3 +84,19 @@ def test_separate_buoy_networks_have_separate_parameters():
     x = torch.randint(0, 4, (2, 1, 5, 12, 12), dtype=torch.uint8).expand(2, 9, 5, 12, 12)
     q = net(x)
     assert not torch.allclose(q[:, 0], q[:, 1])  # same input, different weights
+
+
+@pytest.mark.parametrize("arch", ["tiled", "table1", "text"])
+def test_grouped_buoy_convolutions_equal_torchrl_vmap(arch):
+    """GroupedMultiAgentConvNet runs the G buoy ConvNets as one grouped convolution: same
+    outputs and same parameter gradients as TorchRL's vmapped MultiAgentConvNet it subclasses."""
+    torch.manual_seed(0)
+    net = SensorQNet(arch, 9, 2, aoi_max=100, width=8)
+    x = net.scale(torch.randint(0, 4, (3, 5, 9, 5, 12, 12), dtype=torch.uint8))
+    grouped, vmapped = net.conv(x), MultiAgentConvNet.forward(net.conv, x)
+    assert grouped.shape == vmapped.shape == (3, 5, 9, vmapped.shape[-1])
+    assert torch.allclose(grouped, vmapped, atol=1e-5)
+    for key in (("0", "weight"), ("2", "bias")):
+        g1 = torch.autograd.grad(grouped.square().sum(), net.conv.params[key], retain_graph=True)[0]
+        g2 = torch.autograd.grad(vmapped.square().sum(), net.conv.params[key], retain_graph=True)[0]
+        assert torch.allclose(g1, g2, atol=1e-4 * g2.abs().max()), key

@@ -17,6 +17,7 @@ hard_update_period: 500
 eps_init: 0.9
 eps_end: 0.1
 eps_fraction: 1.0  # ε reaches eps_end at the end of each phase; < 1 leaves a greedy tail
+explore_probs: null  # probabilities of ε's random action; null = uniform (djcc: ALOHA-like)
 max_grad_norm: 10.0
 reset_between_rounds: false
 clear_buffer_each_phase: true

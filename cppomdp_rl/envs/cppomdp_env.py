@@ -74,7 +74,10 @@ class CPPOMDPEnv(EnvBase):
 
     # ------------------------------------------------------------------ state
     # Maps are kept flat, [B, N*N] over cell ids y*N + x, so that sensing and delivery scatter a
-    # few cell ids per grid instead of masking whole maps.
+    # few cell ids per grid instead of masking whole maps. The belief and the AoI live in the
+    # observation buffer itself (`self.obs`, [B, G, 5, N*N], sensor 0's channels 0 and 1): each
+    # step writes a fresh buffer from the previous one and never touches a buffer it returned, so
+    # outputs can alias the state without copies.
     def _alloc_state(self):
         B, N2, G, dev = self.B, self.cfg.N**2, self.G, self.device
         z = lambda *s, dtype=torch.long: torch.zeros(*s, dtype=dtype, device=dev)  # noqa: E731
@@ -82,14 +85,24 @@ class CPPOMDPEnv(EnvBase):
         self.vessel = z(B, 2)  # (x_f, N-1)
         self.k = z(B)
         self.map = torch.full((B, N2), FREE, dtype=torch.uint8, device=dev)
-        self.belief = z(B, N2, dtype=torch.uint8)
-        self.aoi = torch.full((B, N2), self.cfg.aoi_max, dtype=torch.uint8, device=dev)
+        self.obs = z(B, G, 5, N2, dtype=torch.uint8)
+        self.obs[:, 0, 1] = self.cfg.aoi_max
         self.terminated = torch.ones(B, dtype=torch.bool, device=dev)  # nothing started yet
         self.truncated = z(B, dtype=torch.bool)
         self.window_collided = z(B, G, dtype=torch.bool)
         self.ep_return = z(B, dtype=torch.float32)
         self.ep_tx, self.ep_coll, self.ep_deliv = z(B), z(B), z(B)
         self._rows = torch.arange(B, device=dev)
+
+    @property
+    def belief(self) -> torch.Tensor:
+        """M̂ [B, N*N] uint8 (a view of the current observation)."""
+        return self.obs[:, 0, 0]
+
+    @property
+    def aoi(self) -> torch.Tensor:
+        """Δ [B, N*N] uint8, capped at aoi_max (a view of the current observation)."""
+        return self.obs[:, 0, 1]
 
     def reset_heatmaps(self):
         N, C = self.cfg.N, self.cfg.C
@@ -148,39 +161,48 @@ class CPPOMDPEnv(EnvBase):
     def _set_seed(self, seed: int | None):
         self.rng.manual_seed(0 if seed is None else int(seed))
 
-    def _sense_and_receive(self, delivered: torch.Tensor | None, rows: torch.Tensor | None = None,
-                           live: torch.Tensor | None = None):
-        """Belief/AoI at the new slot: the FOV and the delivered cells become the true map, AoI 0.
+    def _next_obs(self, reset: torch.Tensor | None = None) -> torch.Tensor:
+        """A fresh observation buffer holding the belief and AoI carried over from the last slot:
+        aged by one slot, or, on `reset` rows, unknown with the AoI at its cap."""
+        B, G, N2, cap = self.B, self.G, self.cfg.N**2, self.cfg.aoi_max
+        obs = torch.empty(B, G, 5, N2, dtype=torch.uint8, device=self.device)
+        belief, aoi = obs[:, 0, 0], obs[:, 0, 1]
+        if reset is None:
+            belief.copy_(self.belief)
+            torch.clamp(self.aoi, max=cap - 1, out=aoi).add_(1)
+        else:
+            belief.copy_(self.belief).masked_fill_(reset[:, None], UNKNOWN)
+            aoi.copy_(self.aoi).masked_fill_(reset[:, None], cap)
+        return obs
 
-        `delivered` [B, m] cell ids (-1: none) or None for the whole map; `rows` limits the update
-        (at reset, where AoI must not grow); `live` [B] limits the ageing (done rows stay frozen).
-        """
-        here = self.grid.cell_id(self.pos)
-        if rows is None:
-            aged = self.aoi.clamp(max=self.cfg.aoi_max - 1) + 1
-            if live is not None and not bool(live.all()):  # rare under a collector: done rows reset at once
-                frozen = (~live).nonzero().squeeze(-1)
-                aged[frozen] = self.aoi[frozen]
-            self.aoi = aged
+    def _sense_and_receive(self, obs: torch.Tensor, delivered: torch.Tensor | None,
+                           rows: torch.Tensor | None = None):
+        """Belief/AoI at the new slot, in place in `obs`: the FOV and the delivered cells become
+        the true map with AoI 0. `delivered` [B, m] cell ids (-1: none) or None for the whole map;
+        `rows` (a LongTensor) limits the update to those grids (at reset)."""
+        belief, aoi = obs[:, 0, 0], obs[:, 0, 1]
         if delivered is None:  # the oracle channel: M̂ = M, Δ = 0
-            sel = torch.ones_like(here, dtype=torch.bool) if rows is None else rows
-            self.belief = torch.where(sel[:, None], self.map, self.belief)
-            self.aoi = torch.where(sel[:, None], 0, self.aoi).to(torch.uint8)
+            if rows is None:
+                belief.copy_(self.map)
+                aoi.zero_()
+            else:
+                belief[rows] = self.map[rows]
+                aoi[rows] = 0
             return
+        pos = self.pos if rows is None else self.pos[rows]
+        here = self.grid.cell_id(pos)
         cells = self.grid.fov_cells[here]
         if delivered.shape[1]:
-            cells = torch.cat([cells, delivered], 1)
+            cells = torch.cat([cells, delivered if rows is None else delivered[rows]], 1)
         # Padding and "nothing delivered" point at the robot's own cell, which is refreshed anyway.
         cells = torch.where(cells >= 0, cells, here[:, None])
-        if rows is not None:
-            cells = torch.where(rows[:, None], cells, here[:, None])
-            keep = ~rows[:, None]
-            value = torch.where(keep, self.belief.gather(1, cells), self.map.gather(1, cells))
-            age = torch.where(keep, self.aoi.gather(1, cells), 0).to(torch.uint8)
+        if rows is None:
+            belief.scatter_(1, cells, self.map.gather(1, cells))
+            aoi.scatter_(1, cells, 0)
         else:
-            value, age = self.map.gather(1, cells), torch.zeros_like(cells, dtype=torch.uint8)
-        self.belief = self.belief.scatter(1, cells, value)
-        self.aoi = self.aoi.scatter(1, cells, age)
+            r = rows[:, None]
+            belief[r, cells] = self.map[r, cells]
+            aoi[r, cells] = 0
 
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
         # State is replaced, never written in place: earlier outputs may still alias it.
@@ -200,11 +222,11 @@ class CPPOMDPEnv(EnvBase):
         self.ep_return = self.ep_return * keep
         self.terminated, self.truncated = self.terminated & keep, self.truncated & keep
         self.window_collided = self.window_collided & keep[:, None]
-        self.belief = torch.where(mask[:, None], UNKNOWN, self.belief).to(torch.uint8)
-        self.aoi = torch.where(mask[:, None], self.cfg.aoi_max, self.aoi).to(torch.uint8)
         self.map = torch.where(mask[:, None], self.scenario.true_map(self.grid.cell_id(self.pos)), self.map)
+        obs = self._next_obs(reset=mask)
         oracle = self.cfg.channel == "oracle"
-        self._sense_and_receive(None if oracle else self.pos.new_empty(B, 0), rows=mask)
+        self._sense_and_receive(obs, None if oracle else self.pos.new_empty(B, 0), rows=rows)
+        self.obs = obs
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[rows]), minlength=N * N)
         out = self._observe()
@@ -245,7 +267,12 @@ class CPPOMDPEnv(EnvBase):
 
         # 3. The channel, then the robot's own sensing.
         d = self.channel.deliver(sensor_action, comm)
-        self._sense_and_receive(d.cells, live=live)
+        obs = self._next_obs()
+        self._sense_and_receive(obs, d.cells)
+        if not bool(live.all()):  # rare under a collector: done rows reset at once. They stay frozen.
+            frozen = (~live).nonzero().squeeze(-1)
+            obs[frozen, 0, :2] = self.obs[frozen, 0, :2]
+        self.obs = obs
 
         # 4. Sensor reward shares and episode counters.
         self.window_collided = torch.where(comm[:, None], d.collided, self.window_collided)
@@ -269,14 +296,14 @@ class CPPOMDPEnv(EnvBase):
 
     # ------------------------------------------------------------------ outputs
     def _observe(self) -> TensorDict:
+        """Completes the fresh buffer `self.obs` (one-hots, sensor views) and wraps the outputs."""
         B, G, N = self.B, self.G, self.cfg.N
         N2 = N * N
         # One buffer for both groups: the robot's observation is a view of sensor 0's first four
-        # channels, so each step writes the shared channels once (plus once per extra buoy).
-        sensors = torch.empty(B, G, 5, N2, dtype=torch.uint8, device=self.device)
-        sensors[:, 0, 0] = self.belief
-        sensors[:, 0, 1] = self.aoi
-        sensors[:, 0, 2:4] = 0
+        # channels (belief and AoI are already there), so each step writes the shared channels once
+        # (plus once per extra buoy).
+        sensors = self.obs
+        sensors[:, 0, 2:4].zero_()
         # One-hots by writing B ones at flat offsets: far cheaper than comparing all N*N cells.
         flat, rows = sensors.view(B, -1), self._rows
         flat[rows, 2 * N2 + self.grid.cell_id(self.pos)] = 1
@@ -305,6 +332,18 @@ class CPPOMDPEnv(EnvBase):
             batch_size=[B],
             device=self.device,
         )
+
+    def _reset_proc_data(self, tensordict, tensordict_reset):
+        # `_reset` returns every grid's observation (the grids not reset get their current one), so
+        # the masked merge TorchRL does after a partial reset (a `where` over every entry, written
+        # into the input's tensors) is replaced by a plain update: no copy, and no write into
+        # tensors a caller may still hold.
+        self._complete_done(self.full_done_spec, tensordict_reset)
+        self._reset_check_done(tensordict, tensordict_reset)
+        if tensordict is None:
+            return tensordict_reset
+        tensordict.pop("_reset", None)
+        return tensordict.update(tensordict_reset)
 
     def _done_td(self) -> dict:
         return {"done": self.done[:, None], "terminated": self.terminated[:, None], "truncated": self.truncated[:, None]}

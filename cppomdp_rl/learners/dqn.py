@@ -10,6 +10,7 @@ The config dataclass below is mirrored by conf/learner/dqn.yaml.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Optional
 
 import torch
 from tensordict import TensorDict, TensorDictBase
@@ -45,6 +46,7 @@ class DQNConfig:
     eps_init: float = 0.9
     eps_end: float = 0.1
     eps_fraction: float = 1.0  # fraction of each phase over which ε anneals
+    explore_probs: Optional[list[float]] = None  # ε's random action: these action probabilities (None: uniform)
     max_grad_norm: float = 10.0
     reset_between_rounds: bool = False  # the paper's curves reset the networks every round
     clear_buffer_each_phase: bool = True  # the other group changed: old transitions are stale
@@ -72,7 +74,30 @@ class DQNConfig:
         need(0 <= self.eps_end <= self.eps_init <= 1, "eps_init", f"in [eps_end={self.eps_end}, 1]")
         need(0 < self.eps_fraction <= 1, "eps_fraction", "in (0, 1]")
         need(self.max_grad_norm > 0, "max_grad_norm", "> 0")
+        if self.explore_probs is not None:
+            p = self.explore_probs
+            need(len(p) >= 1 and min(p) >= 0 and abs(sum(p) - 1) < 1e-3, "explore_probs",
+                 "null or a list of probabilities >= 0 summing to 1")
         return self
+
+
+class WeightedCategorical(Categorical):
+    """A Categorical action spec whose `rand()` draws with given probabilities.
+
+    TorchRL's EGreedyModule replaces an action by `spec.rand()` with probability ε, uniform over
+    the actions. For DJCC buoys uniform means transmitting half the time: nine buoys then collide
+    on almost every slot and learn silence before anything else. Drawing the random action as
+    ALOHA does (transmit w.p. 1/G) explores around a schedule that can deliver.
+    """
+
+    def __init__(self, probs: list[float], shape, device):
+        super().__init__(len(probs), shape=shape, device=device)
+        self.probs = torch.tensor(probs, dtype=torch.float, device=device)
+
+    def rand(self, shape=None) -> torch.Tensor:
+        out = torch.Size([*(shape or ()), *self.shape])
+        draws = torch.multinomial(self.probs / self.probs.sum(), max(out.numel(), 1), replacement=True)
+        return draws[: out.numel()].view(out).to(self.dtype)
 
 
 class NonFiniteLoss(RuntimeError):
@@ -91,7 +116,11 @@ class DQNLearner:
         else:
             n_actions, self.shape = env_cfg.sensor_actions, (env_cfg.n_sensors,)
         self.n_actions = n_actions
-        self.spec = Categorical(n_actions, shape=self.shape, device=self.device)
+        probs = cfg.explore_probs
+        if probs is not None and len(probs) != n_actions:
+            raise ValueError(f"{group}.explore_probs={probs!r} is invalid: needs {n_actions} entries, one per action")
+        self.spec = (Categorical(n_actions, shape=self.shape, device=self.device) if probs is None
+                     else WeightedCategorical(probs, shape=self.shape, device=self.device))
         self.keys = {k: (group, k) for k in ("observation", "action", "action_value", "chosen_action_value", "reward", "done", "terminated")}
         self._build()
 
@@ -241,4 +270,4 @@ class DQNLearner:
         return self.greedy.state_dict()
 
 
-__all__ = ["DQNConfig", "DQNLearner", "NonFiniteLoss"]
+__all__ = ["DQNConfig", "DQNLearner", "NonFiniteLoss", "WeightedCategorical"]

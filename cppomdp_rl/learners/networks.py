@@ -25,18 +25,26 @@ from __future__ import annotations
 import torch
 from torch import nn
 from torchrl.modules import MLP, ConvNet, MultiAgentConvNet, MultiAgentMLP
+from torchrl.modules.models.utils import SquashDims
 
 ARCHITECTURES = ("tiled", "table1", "text", "mlp", "ego")
 ROBOT_ONLY = ("ego",)  # needs the robot one-hot; a sensor acts on absolute blocks
 
 
 class ObsScale(nn.Module):
-    def __init__(self, scales: list[float]):
+    """uint8 observations → floats in [0, 1] per channel; `channels_last` lays a 4-d batch out
+    NHWC, the layout oneDNN's convolutions run fastest in on a CPU (robot update ~25 % faster)."""
+
+    def __init__(self, scales: list[float], channels_last: bool = False):
         super().__init__()
         self.register_buffer("scale", torch.tensor(scales, dtype=torch.float32)[:, None, None])
+        self.channels_last = channels_last
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        return obs.float() * self.scale
+        x = obs.float() * self.scale
+        if self.channels_last and x.dim() == 4:
+            x = x.contiguous(memory_format=torch.channels_last)
+        return x
 
 
 class EgoCentre(nn.Module):
@@ -67,6 +75,39 @@ class EgoCentre(nn.Module):
 
 
 MLP_CELLS = [256, 256]
+
+
+class GroupedMultiAgentConvNet(MultiAgentConvNet):
+    """TorchRL's MultiAgentConvNet (same parameters, same state dict, same outputs) whose G
+    per-agent ConvNets run as one grouped convolution per layer, in NHWC layout.
+
+    Written because MultiAgentConvNet vmaps the agents' ConvNet, and on a CPU the vmapped
+    convolution is ~3x slower than a grouped one (9 buoys, batch 200, width 32: 90 ms against
+    31 ms a forward). Shared or centralized variants, and layers other than zero-padded Conv2d,
+    activations and the final SquashDims, fall back to the parent's vmap.
+    """
+
+    def _groupable(self) -> bool:
+        if self.share_params or self.centralized:
+            return False
+        return all(isinstance(m, (nn.Conv2d, SquashDims, nn.ReLU, nn.Tanh, nn.ELU, nn.LeakyReLU))
+                   and getattr(m, "padding_mode", "zeros") == "zeros" for m in self._empty_net)
+
+    def forward(self, inputs: torch.Tensor) -> torch.Tensor:
+        if inputs.dim() < 5 or not self._groupable():
+            return super().forward(inputs)
+        G, lead = self.n_agents, inputs.shape[:-4]
+        x = inputs.reshape(-1, G * inputs.shape[-3], *inputs.shape[-2:]).contiguous(memory_format=torch.channels_last)
+        for i, layer in enumerate(self._empty_net):
+            if isinstance(layer, nn.Conv2d):
+                w, b = self.params[str(i), "weight"], self.params[str(i), "bias"]
+                x = nn.functional.conv2d(x, w.flatten(0, 1), b.flatten(), layer.stride, layer.padding,
+                                         layer.dilation, groups=G)
+            elif isinstance(layer, SquashDims):  # per agent: [b, G*C, H, W] -> [b, G, C*H*W]
+                x = x.reshape(x.shape[0], G, -1)
+            else:
+                x = layer(x)
+        return x.reshape(*lead, G, -1)
 
 
 def _conv_kwargs(arch: str, in_ch: int, N: int, block: int = 4, width: int = 64) -> tuple[dict, int]:
@@ -105,11 +146,12 @@ def robot_qnet(arch: str, n_actions: int, aoi_max: int, N: int = 12, block: int 
         return nn.Sequential(*layers, nn.Flatten(-3), MLP(in_features=4 * side * side, out_features=n_actions,
                                                           num_cells=MLP_CELLS, activation_class=nn.ReLU))
     conv, flat = _conv_kwargs(arch, 4, N, block, width)
-    return nn.Sequential(
-        ObsScale(channel_scales(4, aoi_max)),
+    net = nn.Sequential(
+        ObsScale(channel_scales(4, aoi_max), channels_last=True),
         ConvNet(**conv),
         MLP(in_features=flat, out_features=n_actions, num_cells=_head_cells(arch), activation_class=nn.ReLU),
     )
+    return net.to(memory_format=torch.channels_last)  # conv weights NHWC too (loaded weights keep it)
 
 
 class SensorQNet(nn.Module):
@@ -137,8 +179,8 @@ class SensorQNet(nn.Module):
             return
         conv, flat = _conv_kwargs(arch, 5, N, block, width)
         conv.pop("in_features")
-        self.conv = MultiAgentConvNet(n_agents=n_agents, centralized=False, share_params=share_params,
-                                      in_features=5, **conv)
+        self.conv = GroupedMultiAgentConvNet(n_agents=n_agents, centralized=False, share_params=share_params,
+                                             in_features=5, **conv)
         self.head = MultiAgentMLP(n_agent_inputs=flat + extra, n_agent_outputs=n_actions, n_agents=n_agents,
                                   centralized=False, share_params=share_params, depth=len(_head_cells(arch)),
                                   num_cells=_head_cells(arch) or 1, activation_class=nn.ReLU)

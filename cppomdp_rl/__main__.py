@@ -14,6 +14,15 @@ from .config import register_configs, to_dataclass
 register_configs()
 
 
+def _drop_if_empty(path: Path) -> None:
+    """Hydra creates its run directory before the job starts; a run that wrote nothing there (a
+    rejected config, or `resume=` writing into the resumed directory) should not leave it behind."""
+    try:
+        path.rmdir()  # only ever removes an empty directory
+    except OSError:
+        pass
+
+
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
 def main(cfg: DictConfig) -> float:
     from .learners.dqn import NonFiniteLoss
@@ -21,11 +30,12 @@ def main(cfg: DictConfig) -> float:
     from .training.run import run_experiment
     from .training.trainer import Interrupted
 
+    run_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
         train_cfg = to_dataclass(cfg)  # range checks: before anything is written
-        run_dir = Path(HydraConfig.get().runtime.output_dir)
         result = run_experiment(train_cfg, run_dir)
     except (ValueError, CheckpointError) as e:
+        _drop_if_empty(run_dir)
         print(f"error: {e}", file=sys.stderr)
         sys.exit(2)
     except NonFiniteLoss as e:
@@ -37,6 +47,8 @@ def main(cfg: DictConfig) -> float:
         print(f"interrupted: {e}{hint}", file=sys.stderr)
         sys.exit(130)
     out = Path(train_cfg.resume or run_dir)
+    if train_cfg.resume:
+        _drop_if_empty(run_dir)
     ev = result["evaluation"]
     print(f"\n{result['experiment']}: N_step median {ev['n_step_p50']:.0f} (mean {ev['n_step_mean']:.1f}), "
           f"success {ev['success_rate']:.1%}; oracle planner median {result['oracle_planner']['n_step_p50']:.0f}")

@@ -1,13 +1,14 @@
 """Train and evaluate all ten settings and write the paper's table and Fig. 6 boxplots.
 
-    python experiments/reproduce.py [--budget laptop] [--seeds 3] [--jobs 2] [--only cjcc_muling,...]
-                                    [--extra key=value ...]
+    python experiments/reproduce.py [--budget laptop] [--seeds 3] [--bench-seeds 1] [--jobs 2]
+                                    [--only cjcc_muling,...] [--extra key=value ...]
 
 Runs go to experiments/runs/<setting>_s<seed>/ (skipped when their results.json exists, so an
 interrupted reproduction continues), `--jobs` at a time with one torch thread each. The summary
 goes to experiments/results/: summary.csv, summary.md (N_step mean, 5/25/50/75/95 percentiles and
 success per setting and seed, the oracle planner's row, the paper's medians beside them),
-n_step_boxplot_<task>.png, PROVENANCE.md (command, commit, machine, wall time) and, per run,
+n_step_boxplot_<task>.png, PROVENANCE.md (one entry per call: command, commit, machine, wall time,
+runs trained) and, per run,
 runs/<setting>_s<seed>/ with its config, results, figures and greedy policy weights: enough for
 `python -m cppomdp_rl.evaluate run_dir=experiments/results/runs/<setting>_s<seed>`.
 """
@@ -72,7 +73,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--budget", default="laptop")
     ap.add_argument("--jobs", type=int, default=2, help="runs at a time (one torch thread each)")
-    ap.add_argument("--seeds", type=int, default=3, help="seeds for CJCC and DJCC (benchmarks: 1)")
+    ap.add_argument("--seeds", type=int, default=3, help="seeds for CJCC and DJCC")
+    ap.add_argument("--bench-seeds", type=int, default=1, help="seeds for the OC, CC and RC benchmarks")
     ap.add_argument("--only", default="", help="comma-separated settings, e.g. cjcc_muling,cc_muling")
     ap.add_argument("--extra", nargs="*", default=[], help="more Hydra overrides for every run")
     a = ap.parse_args(argv)
@@ -82,12 +84,15 @@ def main(argv=None) -> int:
         ap.error(f"--only: unknown setting(s) {sorted(unknown)}")
     if a.jobs < 1:
         ap.error(f"--jobs={a.jobs} is invalid: must be >= 1")
+    if a.seeds < 1 or a.bench_seeds < 1:
+        ap.error(f"--seeds={a.seeds} and --bench-seeds={a.bench_seeds} must be >= 1")
     settings = [(task, st, seed) for task in TASKS for st in STRATEGIES
                 if not only or f"{st}_{task}" in only
-                for seed in range(a.seeds if st in ("cjcc", "djcc") else 1)]  # the summary's order
+                for seed in range(a.seeds if st in ("cjcc", "djcc") else a.bench_seeds)]  # the summary's order
     longest_first = sorted(settings, key=lambda r: r[1] not in ("cjcc", "djcc"))
     t0 = time.time()
     threads = 1 if a.jobs > 1 else 0
+    trained = [r for r in settings if not (HERE / "runs" / f"{r[1]}_{r[0]}_s{r[2]}" / "results.json").is_file()]
     with ThreadPoolExecutor(a.jobs) as pool:
         dirs = dict(zip(longest_first, pool.map(
             lambda r: run_setting(f"{r[1]}_{r[0]}", r[2], a.budget, a.extra, threads), longest_first)))
@@ -129,12 +134,14 @@ def main(argv=None) -> int:
     dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", "cppomdp_rl", "conf",
                             "experiments/reproduce.py", "pyproject.toml"], capture_output=True, text=True,
                            cwd=HERE.parent).stdout.strip()  # what can change a result; docs and tests cannot
-    (out / "PROVENANCE.md").write_text(
-        f"command: `python experiments/reproduce.py {' '.join(argv if argv is not None else sys.argv[1:])}`\n\n"
-        f"commit: {commit}{' (with uncommitted changes to the code or configs)' if dirty else ''}\n\n"
-        f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
-        f"{os.cpu_count()} CPUs; jobs={a.jobs}\n\n"
-        f"wall time of the runs: {wall / 60:.1f} min (runs already finished before this call are not timed)\n")
+    with open(out / "PROVENANCE.md", "a") as f:  # one entry per call: a later call may only add runs
+        f.write(
+            f"## {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}\n\n"
+            f"command: `python experiments/reproduce.py {' '.join(argv if argv is not None else sys.argv[1:])}`\n\n"
+            f"commit: {commit}{' (with uncommitted changes to the code or configs)' if dirty else ''}\n\n"
+            f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
+            f"{os.cpu_count()} CPUs; jobs={a.jobs}\n\n"
+            f"runs trained by this call: {len(trained)} of {len(settings)}; their wall time: {wall / 60:.1f} min\n\n")
     print(f"wrote {out / 'summary.csv'}, {out / 'summary.md'}, PROVENANCE.md and the boxplots ({wall / 60:.1f} min)")
     return 0
 

@@ -59,6 +59,7 @@ def test_out_of_range_value_exits_2_naming_the_key(override, tmp_path):
     assert "Traceback" not in p.stderr
     assert files_in(run_dir) == [], "a rejected config left files in its run directory"
     assert files_in(tmp_path) == []
+    assert not run_dir.exists(), "a rejected config left Hydra's empty run directory behind"
 
 
 @pytest.mark.parametrize("override,key", [
@@ -94,7 +95,7 @@ def test_resume_without_config_fails_clearly(tmp_path):
     p = cli(f"resume={target}", f"hydra.run.dir={scratch}", cwd=tmp_path)
     assert p.returncode == 2, (p.returncode, p.stderr[-2000:])
     assert f"error: resume='{target}' is invalid: no config.yaml in that directory" in p.stderr, p.stderr[-2000:]
-    assert files_in(target) == ["notes.txt"] and files_in(scratch) == []
+    assert files_in(target) == ["notes.txt"] and files_in(scratch) == [] and not scratch.exists()
 
 
 # ----------------------------------------------------------------------------- evaluate and report CLIs

@@ -288,3 +288,19 @@ def test_retreat_penalty_does_not_charge_a_blocked_move():
     env.cfg.retreat_penalty = True
     out, _ = do_step(env, td, UP)  # into the wall: stays, no σ, and no penalty
     assert reward(out) == 0.0 and env.pos.tolist() == [[4, 0]]
+
+
+@pytest.mark.parametrize("flag", [False, True])
+def test_targets_left_in_obs_marks_the_vessel_with_the_count(flag):
+    """env.targets_left_in_obs: the vessel's cell reads 1 + targets left (2 → 1 → 0 visits);
+    off (SPEC), it is a plain one-hot throughout."""
+    env, td = muling((5, 8), [(5, 9), (5, 10)], [True, True], targets_left_in_obs=flag)
+    vessel_channel = lambda t: t["robot", "observation"][0, 3]  # noqa: E731
+    seen = []
+    for _ in range(2):
+        out, td = do_step(env, td, UP)
+        v = vessel_channel(out["next"])
+        assert (v != 0).sum() == 1 and v[11, 5] > 0  # only the vessel's cell, (x=5, y=11)
+        seen.append(int(v[11, 5]))
+    assert seen == ([2, 1] if flag else [1, 1])
+    assert reward(out) == pytest.approx(SIGMA) and not out["next", "done"].item()

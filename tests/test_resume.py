@@ -25,6 +25,15 @@ def results(run_dir) -> dict:
     return json.loads((run_dir / "results.json").read_text())
 
 
+def tensorboard_scalars(run_dir) -> dict:
+    """{tag: [(step, value), ...]} as TensorBoard shows it (purged events dropped)."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    ea = EventAccumulator(str(run_dir / "tensorboard"), size_guidance={"scalars": 0})
+    ea.Reload()
+    return {t: [(e.step, round(e.value, 5)) for e in ea.Scalars(t)] for t in ea.Tags()["scalars"]}
+
+
 def assert_same_outcome(run_dir, ref_dir, ref: dict) -> None:
     r = results(run_dir)
     assert r["evaluation"] == ref["evaluation"]
@@ -88,6 +97,12 @@ def test_resume_after_signal_mid_chunk_matches_uninterrupted(signal_at_batch, tm
 
     run_experiment(dataclasses.replace(cfg, resume=str(run_dir)), tmp_path / "unused")
     assert_same_outcome(run_dir, ref_dir, ref)
+    # The dropped partial chunk's scalars were written before the stop: TensorBoard must show the
+    # uninterrupted run's curves, not those plus a duplicate stretch.
+    got, want = tensorboard_scalars(run_dir), tensorboard_scalars(ref_dir)
+    assert got.keys() == want.keys()
+    for tag in want:
+        assert got[tag] == want[tag], tag
 
 
 def test_signal_before_the_first_checkpoint_leaves_nothing_to_resume(tmp_path, monkeypatch):
@@ -135,6 +150,7 @@ def test_sigint_then_cli_resume_matches_uninterrupted(tmp_path, smoke_run):
     assert f"resuming {run_dir} at phase" in p.stdout
     assert f"results:     {run_dir / 'results.json'}" in p.stdout
     assert files_in(scratch) == [], "a resumed run wrote into the new hydra.run.dir"
+    assert not scratch.exists(), "a resumed run left Hydra's empty run directory behind"
     assert_same_outcome(run_dir, ref_dir, ref)
 
 

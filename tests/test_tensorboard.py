@@ -67,7 +67,7 @@ def test_tensorboard_serves_the_phase_scalars(smoke_run, tmp_path):
         # The dashboard shows what results.json says.
         assert values["eval/n_step_mean"][-1][2] == result["evaluation"]["n_step_mean"]
         assert values["eval_oracle_planner/n_step_mean"][-1][2] == result["oracle_planner"]["n_step_mean"]
-        # Training curves run along the global episode count, phase after phase.
+        # Training curves run along the collected frames, phase after phase.
         steps = [values[f"{t}/n_step_mean"][0][1] for t in ("r1_robot", "r1_sensors", "r2_robot")]
         assert steps == sorted(steps) and steps[0] < steps[-1]
         eps = [p[2] for p in values["r1_robot/epsilon"]]

@@ -3,6 +3,9 @@ network-only ceiling (the same forward and backward passes on random data: no en
 no logging) measured in the same run. Writes JSON.
 
     python -m cppomdp_rl.bench.training --out bench_results/training.json
+
+The learners default to budget=laptop's (`make reproduce`): width 32, 8 gradient steps per batch
+for the robot and 16 for the sensors; --width / --robot-upb / --sensor-upb change them.
 """
 
 from __future__ import annotations
@@ -23,11 +26,15 @@ from ..learners.dqn import DQNConfig, DQNLearner
 from ..senders.base import CommSlotsOnly
 
 
-def loop_rate(env_cfg: EnvConfig, group: str, batches: int, num_envs: int, frames_per_env: int) -> dict:
+def learners(env_cfg: EnvConfig, width: int, upb: dict) -> tuple[DQNLearner, DQNLearner]:
     torch.manual_seed(0)
-    dqn = DQNConfig(warmup=0)
-    robot = DQNLearner("robot", dqn, env_cfg)
-    sensors = DQNLearner("sensors", dqn, env_cfg)
+    return tuple(DQNLearner(g, DQNConfig(warmup=0, width=width, updates_per_batch=upb[g]), env_cfg)
+                 for g in ("robot", "sensors"))
+
+
+def loop_rate(env_cfg: EnvConfig, group: str, batches: int, num_envs: int, frames_per_env: int,
+              width: int, upb: dict) -> dict:
+    robot, sensors = learners(env_cfg, width, upb)
     env = CPPOMDPEnv(env_cfg, num_envs=num_envs, seed=0)
     if group == "robot":
         run_env, policy, learner = env, TensorDictSequential(robot.explore, CommSlotsOnly(sensors.greedy)), robot
@@ -51,14 +58,15 @@ def loop_rate(env_cfg: EnvConfig, group: str, batches: int, num_envs: int, frame
     slots = (run_env.slots - slots0) if group == "sensors" else frames
     return {"seconds": dt, "env_slots_per_s": slots / dt, "decisions_per_s": frames / dt,
             "grad_updates_per_s": (learner.grad_steps - steps0) / dt, "batches": batches,
-            "updates_per_batch": dqn.updates_per_batch, "batch_size": dqn.batch_size}
+            "updates_per_batch": learner.cfg.updates_per_batch, "batch_size": learner.cfg.batch_size,
+            "width": width}
 
 
-def ceiling(env_cfg: EnvConfig, group: str, batches: int, num_envs: int, frames_per_env: int) -> float:
+def ceiling(env_cfg: EnvConfig, group: str, batches: int, num_envs: int, frames_per_env: int,
+            width: int, upb: dict) -> float:
     """Seconds per collector batch of the networks alone: acting forwards + the DQN updates."""
-    torch.manual_seed(0)
-    dqn = DQNConfig(warmup=0)
-    robot, sensors = DQNLearner("robot", dqn, env_cfg), DQNLearner("sensors", dqn, env_cfg)
+    robot, sensors = learners(env_cfg, width, upb)
+    dqn = robot.cfg if group == "robot" else sensors.cfg
     N, G = env_cfg.N, env_cfg.n_sensors
     rnet, snet = robot.greedy[0].module, sensors.greedy[0].module
     learner_net = rnet if group == "robot" else snet
@@ -101,13 +109,17 @@ def main(argv=None):
     ap.add_argument("--batches", type=int, default=40)
     ap.add_argument("--num-envs", type=int, default=32)
     ap.add_argument("--frames-per-env", type=int, default=8)
+    ap.add_argument("--width", type=int, default=32)
+    ap.add_argument("--robot-upb", type=int, default=8)
+    ap.add_argument("--sensor-upb", type=int, default=16)
     ap.add_argument("--out", default="bench_results/training.json")
     a = ap.parse_args(argv)
     env_cfg = EnvConfig(task=a.task, channel=a.channel).validate()
+    upb = {"robot": a.robot_upb, "sensors": a.sensor_upb}
     rows = []
     for group in ("robot", "sensors"):
-        r = loop_rate(env_cfg, group, a.batches, a.num_envs, a.frames_per_env)
-        c = ceiling(env_cfg, group, max(5, a.batches // 4), a.num_envs, a.frames_per_env)
+        r = loop_rate(env_cfg, group, a.batches, a.num_envs, a.frames_per_env, a.width, upb)
+        c = ceiling(env_cfg, group, max(5, a.batches // 4), a.num_envs, a.frames_per_env, a.width, upb)
         r.update(group=group, network_only_s_per_batch=c, loop_s_per_batch=r["seconds"] / a.batches,
                  fraction_of_ceiling=c / (r["seconds"] / a.batches))
         rows.append(r)

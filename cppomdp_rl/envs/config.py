@@ -30,6 +30,10 @@ class EnvConfig:
     # Not in the paper (off = SPEC): its σ pays a robot that steps toward a goal and back forever.
     retreat_penalty: bool = False
     eta: float = 1.0  # collision penalty per colliding transmitter
+    # The vessel's cell in the observation holds 1 + the targets still to visit instead of 1. Not in
+    # the paper (off = SPEC): without it a memoryless robot that sees no target cannot tell "search"
+    # (targets left, out of sight) from "go home" (all visited): the observation is the same.
+    targets_left_in_obs: bool = False
     n_targets: int = 2  # data muling
     drift_power: float = 2.0  # P(z') ∝ (N - |z' - z|)^drift_power for openings and targets
     aoi_cap: int = 0  # AoI value that stands for "never seen"; 0 means K

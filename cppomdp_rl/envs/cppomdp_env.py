@@ -3,6 +3,7 @@
 Two agent groups under nested keys (TorchRL's multi-agent convention):
 
     ("robot",   "observation")  uint8 [B, 4, N, N]     belief, AoI, robot one-hot, vessel one-hot
+                                                       (1 + targets left with env.targets_left_in_obs)
     ("robot",   "action")       long  [B]              0..3 = (1,0), (-1,0), (0,1), (0,-1)
     ("robot",   "reward")       float [B, 1]           ρ on success, σ when χ holds, else 0
     ("sensors", "observation")  uint8 [B, G, 5, N, N]  the robot's 4 channels + the sensor's view
@@ -307,7 +308,8 @@ class CPPOMDPEnv(EnvBase):
         # One-hots by writing B ones at flat offsets: far cheaper than comparing all N*N cells.
         flat, rows = sensors.view(B, -1), self._rows
         flat[rows, 2 * N2 + self.grid.cell_id(self.pos)] = 1
-        flat[rows, 3 * N2 + self.grid.cell_id(self.vessel)] = 1
+        vessel = 1 + self.scenario.remaining().to(torch.uint8) if self.cfg.targets_left_in_obs else 1
+        flat[rows, 3 * N2 + self.grid.cell_id(self.vessel)] = vessel
         if G > 1:
             sensors[:, 1:, :4] = sensors[:, :1, :4]
         sensors[:, :, 4] = self.channel.views(self.map)

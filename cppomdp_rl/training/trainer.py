@@ -8,6 +8,7 @@ chunk boundary — networks, optimizers, ε, replay buffers, torch's RNG, counte
 
 from __future__ import annotations
 
+import os
 import signal
 import time
 from pathlib import Path
@@ -35,6 +36,25 @@ class Interrupted(RuntimeError):
     pass
 
 
+class ResumableTensorboardLogger(TensorboardLogger):
+    """TorchRL's TensorboardLogger whose SummaryWriter gets `purge_step`.
+
+    A run stopped inside a chunk drops that partial chunk, whose scalars were already written
+    past the last checkpoint; the resumed run writes them again. `purge_step` makes TensorBoard
+    discard every event at or after it from the earlier writer, so the curves are exactly those
+    of an uninterrupted run. TorchRL's logger does not expose the argument, hence the subclass.
+    """
+
+    def __init__(self, log_dir: str, purge_step: int | None = None):
+        self.purge_step = purge_step
+        super().__init__(exp_name="", log_dir=log_dir)
+
+    def _create_experiment(self):
+        from torch.utils.tensorboard import SummaryWriter
+
+        return SummaryWriter(log_dir=os.path.join(self.log_dir, self.exp_name), purge_step=self.purge_step)
+
+
 def chunk_seed(seed: int, phase: int, chunk: int) -> int:
     return (seed * 1_000_003 + phase * 10_007 + chunk) % (2**31)
 
@@ -55,7 +75,7 @@ class Trainer:
                          "robot_slots": 0, "grad_steps": 0, "wall_s": 0.0} for p in self.phases]
         self.curves: dict[int, list[int]] = {p.index: [] for p in self.phases}  # N_step of finished episodes
         self.stop_requested = False
-        self.logger: TensorboardLogger | None = None
+        self.logger: ResumableTensorboardLogger | None = None
 
     # ------------------------------------------------------------------ state
     def state(self) -> dict:
@@ -98,7 +118,10 @@ class Trainer:
 
     # ------------------------------------------------------------------ loop
     def run(self) -> None:
-        self.logger = TensorboardLogger(exp_name="", log_dir=str(self.run_dir / "tensorboard"))
+        # Scalars are logged at step = frames so far; the checkpoint's own step was already written.
+        resumed_at = self.global_frames()
+        self.logger = ResumableTensorboardLogger(str(self.run_dir / "tensorboard"),
+                                                 purge_step=resumed_at + 1 if resumed_at else None)
         previous = {signal.SIGINT: signal.getsignal(signal.SIGINT), signal.SIGTERM: signal.getsignal(signal.SIGTERM)}
 
         def request_stop(signum, frame):
@@ -117,6 +140,11 @@ class Trainer:
 
     def global_episodes(self) -> int:
         return sum(r["episodes"] for r in self.records)
+
+    def global_frames(self) -> int:
+        """Collector frames so far (robot slots in robot phases, decisions in sensor phases): the
+        TensorBoard step, strictly increasing from one batch to the next."""
+        return sum(r["env_steps"] for r in self.records)
 
     def run_phase(self, phase: Phase) -> None:
         cfg, b = self.cfg, self.cfg.budget
@@ -189,9 +217,10 @@ class Trainer:
         return episodes
 
     def log_batch(self, phase: Phase, ep, loss, eps, batch) -> None:
-        step = self.global_episodes()
+        step = self.global_frames()
         tag = phase.tag
         lg = self.logger
+        lg.log_scalar("train/episodes", self.global_episodes(), step=step)
         if loss is not None:
             lg.log_scalar(f"{tag}/loss", loss, step=step)
         lg.log_scalar(f"{tag}/epsilon", eps, step=step)

@@ -45,6 +45,10 @@ class Scenario(abc.ABC):
     def visit(self, pos: torch.Tensor, mask: torch.Tensor) -> None:
         """Marks as visited the targets that share the robot's cell (rows where `mask`)."""
 
+    def remaining(self) -> torch.Tensor:
+        """[B] long: targets still to visit (0 for a task without targets)."""
+        return torch.zeros(self.B, dtype=torch.long, device=self.device)
+
     def complete(self) -> torch.Tensor:
         """[B] bool: every target visited, so reaching the vessel ends the mission."""
         return torch.ones(self.B, dtype=torch.bool, device=self.device)

@@ -33,6 +33,9 @@ class Muling(Scenario):
         here = same_cell(self.targets, pos[:, None])
         self.active = self.active & ~(here & mask[:, None])
 
+    def remaining(self):
+        return self.active.sum(-1)
+
     def complete(self):
         return ~self.active.any(-1)
 

@@ -55,6 +55,7 @@ robot:
   eps_init: 0.9
   eps_end: 0.1
   eps_fraction: 1.0
+  explore_probs: null
   max_grad_norm: 10.0
   reset_between_rounds: false
   clear_buffer_each_phase: true
@@ -77,6 +78,7 @@ sensors:
   eps_init: 0.9
   eps_end: 0.1
   eps_fraction: 1.0
+  explore_probs: null
   max_grad_norm: 10.0
   reset_between_rounds: false
   clear_buffer_each_phase: true

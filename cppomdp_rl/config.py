@@ -89,12 +89,8 @@ def validate(cfg: TrainConfig) -> TrainConfig:
         need(cfg.sensors.network not in ROBOT_ONLY, "sensors.network", cfg.sensors.network,
              f"not one of {ROBOT_ONLY} (robot-only architectures)")
     cfg.env.validate()
-    cfg.robot.validate("robot")
-    cfg.sensors.validate("sensors")
-    for group, n in (("robot", 4), ("sensors", cfg.env.sensor_actions)):
-        probs = getattr(cfg, group).explore_probs
-        need(probs is None or len(probs) == n, f"{group}.explore_probs", probs,
-             f"null or {n} probabilities, one per {group} action")
+    cfg.robot.validate("robot", n_actions=4)
+    cfg.sensors.validate("sensors", n_actions=cfg.env.sensor_actions)
     for key in ("robot_episodes", "n_test", "num_envs", "frames_per_env", "checkpoint_every", "eval_envs"):
         need(getattr(b, key) >= 1, f"budget.{key}", getattr(b, key), ">= 1")
     need(b.planner_n_test >= 0, "budget.planner_n_test", b.planner_n_test, ">= 0 (0 means n_test)")

@@ -40,8 +40,12 @@ PAPER_MEDIAN = {  # Fig. 6 as the text reports it
 COLS = ("n_step_mean", "n_step_p5", "n_step_p25", "n_step_p50", "n_step_p75", "n_step_p95", "success_rate")
 
 
+def run_dir_of(name: str, seed: int) -> Path:
+    return HERE / "runs" / f"{name}_s{seed}"
+
+
 def run_setting(name: str, seed: int, budget: str, extra: list[str], threads: int) -> Path:
-    run_dir = HERE / "runs" / f"{name}_s{seed}"
+    run_dir = run_dir_of(name, seed)
     if (run_dir / "results.json").is_file():
         return run_dir
     cmd = [sys.executable, "-m", "cppomdp_rl", f"+experiment={name}", f"budget={budget}", f"seed={seed}",
@@ -92,7 +96,7 @@ def main(argv=None) -> int:
     longest_first = sorted(settings, key=lambda r: r[1] not in ("cjcc", "djcc"))
     t0 = time.time()
     threads = 1 if a.jobs > 1 else 0
-    trained = [r for r in settings if not (HERE / "runs" / f"{r[1]}_{r[0]}_s{r[2]}" / "results.json").is_file()]
+    trained = [r for r in settings if not (run_dir_of(f"{r[1]}_{r[0]}", r[2]) / "results.json").is_file()]
     with ThreadPoolExecutor(a.jobs) as pool:
         dirs = dict(zip(longest_first, pool.map(
             lambda r: run_setting(f"{r[1]}_{r[0]}", r[2], a.budget, a.extra, threads), longest_first)))

@@ -51,7 +51,8 @@ class DQNConfig:
     reset_between_rounds: bool = False  # the paper's curves reset the networks every round
     clear_buffer_each_phase: bool = True  # the other group changed: old transitions are stale
 
-    def validate(self, name: str) -> "DQNConfig":
+    def validate(self, name: str, n_actions: int | None = None) -> "DQNConfig":
+        """Range checks; with `n_actions`, also the checks that depend on the group's action count."""
         def need(ok, key, allowed):
             if not ok:
                 raise ValueError(f"{name}.{key}={getattr(self, key)!r} is invalid: must be {allowed}")
@@ -78,6 +79,8 @@ class DQNConfig:
             p = self.explore_probs
             need(len(p) >= 1 and min(p) >= 0 and abs(sum(p) - 1) < 1e-3, "explore_probs",
                  "null or a list of probabilities >= 0 summing to 1")
+            if n_actions is not None:
+                need(len(p) == n_actions, "explore_probs", f"null or {n_actions} probabilities, one per {name} action")
         return self
 
 
@@ -96,7 +99,7 @@ class WeightedCategorical(Categorical):
 
     def rand(self, shape=None) -> torch.Tensor:
         out = torch.Size([*(shape or ()), *self.shape])
-        draws = torch.multinomial(self.probs / self.probs.sum(), max(out.numel(), 1), replacement=True)
+        draws = torch.multinomial(self.probs, max(out.numel(), 1), replacement=True)  # weights need no normalising
         return draws[: out.numel()].view(out).to(self.dtype)
 
 
@@ -116,9 +119,8 @@ class DQNLearner:
         else:
             n_actions, self.shape = env_cfg.sensor_actions, (env_cfg.n_sensors,)
         self.n_actions = n_actions
+        cfg.validate(group, n_actions)
         probs = cfg.explore_probs
-        if probs is not None and len(probs) != n_actions:
-            raise ValueError(f"{group}.explore_probs={probs!r} is invalid: needs {n_actions} entries, one per action")
         self.spec = (Categorical(n_actions, shape=self.shape, device=self.device) if probs is None
                      else WeightedCategorical(probs, shape=self.shape, device=self.device))
         self.keys = {k: (group, k) for k in ("observation", "action", "action_value", "chosen_action_value", "reward", "done", "terminated")}

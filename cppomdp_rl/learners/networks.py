@@ -87,14 +87,14 @@ class GroupedMultiAgentConvNet(MultiAgentConvNet):
     activations and the final SquashDims, fall back to the parent's vmap.
     """
 
-    def _groupable(self) -> bool:
-        if self.share_params or self.centralized:
-            return False
-        return all(isinstance(m, (nn.Conv2d, SquashDims, nn.ReLU, nn.Tanh, nn.ELU, nn.LeakyReLU))
-                   and getattr(m, "padding_mode", "zeros") == "zeros" for m in self._empty_net)
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.groupable = not (self.share_params or self.centralized) and all(
+            isinstance(m, (nn.Conv2d, SquashDims, nn.ReLU, nn.Tanh, nn.ELU, nn.LeakyReLU))
+            and getattr(m, "padding_mode", "zeros") == "zeros" for m in self._empty_net)
 
     def forward(self, inputs: torch.Tensor) -> torch.Tensor:
-        if inputs.dim() < 5 or not self._groupable():
+        if inputs.dim() < 5 or not self.groupable:
             return super().forward(inputs)
         G, lead = self.n_agents, inputs.shape[:-4]
         x = inputs.reshape(-1, G * inputs.shape[-3], *inputs.shape[-2:]).contiguous(memory_format=torch.channels_last)

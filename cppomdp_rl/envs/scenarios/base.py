@@ -51,7 +51,7 @@ class Scenario(abc.ABC):
 
     def complete(self) -> torch.Tensor:
         """[B] bool: every target visited, so reaching the vessel ends the mission."""
-        return torch.ones(self.B, dtype=torch.bool, device=self.device)
+        return self.remaining() == 0
 
     @abc.abstractmethod
     def stage(self, pos: torch.Tensor) -> torch.Tensor:

@@ -36,9 +36,6 @@ class Muling(Scenario):
     def remaining(self):
         return self.active.sum(-1)
 
-    def complete(self):
-        return ~self.active.any(-1)
-
     def true_map(self, robot_cell):
         B, N = self.B, self.cfg.N
         cells = self.grid.cell_id(self.targets)  # [B, T]

@@ -162,18 +162,18 @@ class CPPOMDPEnv(EnvBase):
     def _set_seed(self, seed: int | None):
         self.rng.manual_seed(0 if seed is None else int(seed))
 
-    def _next_obs(self, reset: torch.Tensor | None = None) -> torch.Tensor:
+    def _next_obs(self, reset_rows: torch.Tensor | None = None) -> torch.Tensor:
         """A fresh observation buffer holding the belief and AoI carried over from the last slot:
-        aged by one slot, or, on `reset` rows, unknown with the AoI at its cap."""
+        aged by one slot, or, on the `reset_rows` grids, unknown with the AoI at its cap."""
         B, G, N2, cap = self.B, self.G, self.cfg.N**2, self.cfg.aoi_max
         obs = torch.empty(B, G, 5, N2, dtype=torch.uint8, device=self.device)
         belief, aoi = obs[:, 0, 0], obs[:, 0, 1]
-        if reset is None:
+        if reset_rows is None:
             belief.copy_(self.belief)
             torch.clamp(self.aoi, max=cap - 1, out=aoi).add_(1)
-        else:
-            belief.copy_(self.belief).masked_fill_(reset[:, None], UNKNOWN)
-            aoi.copy_(self.aoi).masked_fill_(reset[:, None], cap)
+        else:  # index_fill_ over a few rows, not masked_fill_ over all of them (20x at B=4096)
+            belief.copy_(self.belief).index_fill_(0, reset_rows, UNKNOWN)
+            aoi.copy_(self.aoi).index_fill_(0, reset_rows, cap)
         return obs
 
     def _sense_and_receive(self, obs: torch.Tensor, delivered: torch.Tensor | None,
@@ -199,7 +199,8 @@ class CPPOMDPEnv(EnvBase):
         cells = torch.where(cells >= 0, cells, here[:, None])
         if rows is None:
             belief.scatter_(1, cells, self.map.gather(1, cells))
-            aoi.scatter_(1, cells, 0)
+            # A tensor of zeros, not the scalar 0: ATen's scalar scatter is 3x slower here.
+            aoi.scatter_(1, cells, torch.zeros_like(cells, dtype=torch.uint8))
         else:
             r = rows[:, None]
             belief[r, cells] = self.map[r, cells]
@@ -223,8 +224,8 @@ class CPPOMDPEnv(EnvBase):
         self.ep_return = self.ep_return * keep
         self.terminated, self.truncated = self.terminated & keep, self.truncated & keep
         self.window_collided = self.window_collided & keep[:, None]
-        self.map = torch.where(mask[:, None], self.scenario.true_map(self.grid.cell_id(self.pos)), self.map)
-        obs = self._next_obs(reset=mask)
+        self.map = self.map.index_copy(0, rows, self.scenario.true_map(self.grid.cell_id(self.pos))[rows])
+        obs = self._next_obs(reset_rows=rows)
         oracle = self.cfg.channel == "oracle"
         self._sense_and_receive(obs, None if oracle else self.pos.new_empty(B, 0), rows=rows)
         self.obs = obs

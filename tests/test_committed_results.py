@@ -13,9 +13,10 @@ from cppomdp_rl.evaluate import EvaluateConfig, run
 RESULTS = Path(__file__).resolve().parents[1] / "experiments" / "results"
 
 
-@pytest.mark.parametrize("setting", ["oc_debris_s0", "cjcc_debris_s0", "djcc_debris_s0"])
+@pytest.mark.parametrize("setting", ["runs/oc_debris_s0", "runs/cjcc_debris_s0", "runs/djcc_debris_s0",
+                                     "longer_budget/cjcc_muling_s0_6k_targets_left"])
 def test_committed_policy_reproduces_its_figures_on_new_test_grids(setting):
-    run_dir = RESULTS / "runs" / setting
+    run_dir = RESULTS / setting
     committed = json.loads((run_dir / "results.json").read_text())["evaluation"]
     fresh = run(EvaluateConfig(run_dir=str(run_dir), n_test=2000, num_envs=500, seed=777))
     # 2 000 episodes: the success rate's standard error is <= 1.1 points, the median's a few slots

@@ -41,8 +41,18 @@ class BudgetConfig:
     planner_n_test: int = 0  # test episodes of the oracle planner's reference row; 0 means n_test
     num_envs: int = 32  # grids stepped together by the collector
     frames_per_env: int = 8  # collector batch = num_envs × frames_per_env steps
+    # A sensor-phase step is K_p slot-level env calls: more grids and fewer decisions per batch
+    # (the same batch size) make fewer, larger calls. 0 means num_envs / frames_per_env.
+    sensor_num_envs: int = 0
+    sensor_frames_per_env: int = 0
     checkpoint_every: int = 500  # episodes between checkpoints within a phase
     eval_envs: int = 500  # grids used by the evaluation
+
+    def collector_shape(self, group: str) -> tuple[int, int]:
+        """(grids, steps per grid) of one collector batch in a `group` phase."""
+        if group == "sensors":
+            return self.sensor_num_envs or self.num_envs, self.sensor_frames_per_env or self.frames_per_env
+        return self.num_envs, self.frames_per_env
 
 
 @dataclass
@@ -94,6 +104,8 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     for key in ("robot_episodes", "n_test", "num_envs", "frames_per_env", "checkpoint_every", "eval_envs"):
         need(getattr(b, key) >= 1, f"budget.{key}", getattr(b, key), ">= 1")
     need(b.planner_n_test >= 0, "budget.planner_n_test", b.planner_n_test, ">= 0 (0 means n_test)")
+    for key in ("sensor_num_envs", "sensor_frames_per_env"):
+        need(getattr(b, key) >= 0, f"budget.{key}", getattr(b, key), ">= 0 (0 means the robot phase's value)")
     need(b.sensor_episodes >= 0, "budget.sensor_episodes", b.sensor_episodes, ">= 0")
     need(b.n_rounds >= 1, "budget.n_rounds", b.n_rounds, ">= 1")
     need(cfg.device == "cpu" or cfg.device.startswith("cuda"), "device", cfg.device, "'cpu' or 'cuda[:i]'")

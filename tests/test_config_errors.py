@@ -71,6 +71,7 @@ def test_out_of_range_value_exits_2_naming_the_key(override, tmp_path):
     ("sensors.network=ego", "sensors.network"), ("robot.width=0", "robot.width"),
     ("sensors.n_steps=2", "sensors.n_steps"), ("robot.n_steps=0", "robot.n_steps"),
     ("budget.planner_n_test=-1", "budget.planner_n_test"),
+    ("budget.sensor_num_envs=-2", "budget.sensor_num_envs"), ("budget.sensor_frames_per_env=-1", "budget.sensor_frames_per_env"),
     ("sensors.explore_probs=[0.5,0.25,0.25]", "sensors.explore_probs"),
     ("robot.explore_probs=[0.5,0.6]", "robot.explore_probs"),
 ])

@@ -89,6 +89,36 @@ def test_only_the_phase_group_changes(experiment, tmp_path, monkeypatch):
     assert later.sender is trainer.learners["sensors"].greedy
 
 
+def test_sensor_phase_has_its_own_collector_shape(tmp_path, monkeypatch):
+    """budget.sensor_num_envs / sensor_frames_per_env shape the sensor phase's collector only."""
+    cfg = smoke_cfg("cjcc_muling", "figures=false", "budget.sensor_num_envs=3", "budget.sensor_frames_per_env=5")
+    grids = {"robot": set(), "sensors": set()}
+    original = Trainer.run_chunk
+
+    def run_chunk(self, phase, learner, chunk, target, bar):
+        made = []
+        init = CPPOMDPEnv.__init__
+
+        def spy(env, *args, **kwargs):
+            init(env, *args, **kwargs)
+            made.append(env.B)
+
+        monkeypatch.setattr(CPPOMDPEnv, "__init__", spy)
+        try:
+            return original(self, phase, learner, chunk, target, bar)
+        finally:
+            monkeypatch.setattr(CPPOMDPEnv, "__init__", init)
+            grids[phase.group].update(made)
+
+    monkeypatch.setattr(Trainer, "run_chunk", run_chunk)
+    trainer = Trainer(cfg, tmp_path)
+    trainer.run()
+    assert grids == {"robot": {cfg.budget.num_envs}, "sensors": {3}}
+    steps = {r["tag"]: r["env_steps"] for r in trainer.records}
+    assert steps["r1_sensors"] > 0 and steps["r1_sensors"] % 15 == 0, steps  # batches of 3 grids x 5 decisions
+    assert steps["r1_robot"] % (cfg.budget.num_envs * cfg.budget.frames_per_env) == 0, steps
+
+
 # ----------------------------------------------------------------------------- sensor reward
 class RecordingRobot:
     """Random moves from its own generator; remembers every action it took."""

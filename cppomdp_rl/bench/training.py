@@ -6,6 +6,7 @@ no logging) measured in the same run. Writes JSON.
 
 The learners default to budget=laptop's (`make reproduce`): width 32, 8 gradient steps per batch
 for the robot and 16 for the sensors; --width / --robot-upb / --sensor-upb change them.
+--sensor-num-envs / --sensor-frames-per-env mirror budget.sensor_num_envs / sensor_frames_per_env.
 """
 
 from __future__ import annotations
@@ -112,16 +113,21 @@ def main(argv=None):
     ap.add_argument("--width", type=int, default=32)
     ap.add_argument("--robot-upb", type=int, default=8)
     ap.add_argument("--sensor-upb", type=int, default=16)
+    ap.add_argument("--sensor-num-envs", type=int, default=0, help="grids in the sensor phase (0: --num-envs)")
+    ap.add_argument("--sensor-frames-per-env", type=int, default=0, help="decisions per grid and batch (0: --frames-per-env)")
     ap.add_argument("--out", default="bench_results/training.json")
     a = ap.parse_args(argv)
     env_cfg = EnvConfig(task=a.task, channel=a.channel).validate()
     upb = {"robot": a.robot_upb, "sensors": a.sensor_upb}
     rows = []
+    shape = {"robot": (a.num_envs, a.frames_per_env),
+             "sensors": (a.sensor_num_envs or a.num_envs, a.sensor_frames_per_env or a.frames_per_env)}
     for group in ("robot", "sensors"):
-        r = loop_rate(env_cfg, group, a.batches, a.num_envs, a.frames_per_env, a.width, upb)
-        c = ceiling(env_cfg, group, max(5, a.batches // 4), a.num_envs, a.frames_per_env, a.width, upb)
-        r.update(group=group, network_only_s_per_batch=c, loop_s_per_batch=r["seconds"] / a.batches,
-                 fraction_of_ceiling=c / (r["seconds"] / a.batches))
+        num_envs, frames_per_env = shape[group]
+        r = loop_rate(env_cfg, group, a.batches, num_envs, frames_per_env, a.width, upb)
+        c = ceiling(env_cfg, group, max(5, a.batches // 4), num_envs, frames_per_env, a.width, upb)
+        r.update(group=group, num_envs=num_envs, frames_per_env=frames_per_env, network_only_s_per_batch=c,
+                 loop_s_per_batch=r["seconds"] / a.batches, fraction_of_ceiling=c / (r["seconds"] / a.batches))
         rows.append(r)
         print(f"{group:8s} phase: {r['env_slots_per_s']:9,.0f} env slots/s  {r['grad_updates_per_s']:6.1f} updates/s  "
               f"loop {r['loop_s_per_batch'] * 1e3:6.1f} ms/batch, networks alone {c * 1e3:6.1f} ms/batch "

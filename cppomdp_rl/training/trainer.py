@@ -179,7 +179,8 @@ class Trainer:
     def run_chunk(self, phase: Phase, learner: DQNLearner, chunk: int, target: int, bar) -> int:
         cfg, b = self.cfg, self.cfg.budget
         seed = chunk_seed(cfg.seed, phase.index, chunk)
-        env = CPPOMDPEnv(cfg.env, num_envs=b.num_envs, device=self.device, seed=seed)
+        num_envs, frames_per_env = b.collector_shape(phase.group)
+        env = CPPOMDPEnv(cfg.env, num_envs=num_envs, device=self.device, seed=seed)
         if phase.group == "robot":
             policy = TensorDictSequential(learner.explore, self.sender_for(phase, seed))
             run_env = env
@@ -187,7 +188,7 @@ class Trainer:
             run_env = SensorDecisionEnv(env, self.learners["robot"].greedy)
             policy = learner.explore
         # The Q-policies are stateless: no InitTracker (or other policy transform) is needed.
-        collector = Collector(run_env, policy, frames_per_batch=b.num_envs * b.frames_per_env, total_frames=-1,
+        collector = Collector(run_env, policy, frames_per_batch=num_envs * frames_per_env, total_frames=-1,
                               device=self.device, auto_register_policy_transforms=False)
         rec = self.records[phase.index]
         episodes = self.phase_episodes

@@ -21,6 +21,7 @@ import torch
 from tensordict.nn import TensorDictSequential
 from torchrl.collectors import Collector
 
+from ..config import BudgetConfig
 from ..envs import CPPOMDPEnv, EnvConfig
 from ..envs.sensor_decision_env import SensorDecisionEnv
 from ..learners.dqn import DQNConfig, DQNLearner
@@ -120,10 +121,10 @@ def main(argv=None):
     env_cfg = EnvConfig(task=a.task, channel=a.channel).validate()
     upb = {"robot": a.robot_upb, "sensors": a.sensor_upb}
     rows = []
-    shape = {"robot": (a.num_envs, a.frames_per_env),
-             "sensors": (a.sensor_num_envs or a.num_envs, a.sensor_frames_per_env or a.frames_per_env)}
+    budget = BudgetConfig(num_envs=a.num_envs, frames_per_env=a.frames_per_env, sensor_num_envs=a.sensor_num_envs,
+                          sensor_frames_per_env=a.sensor_frames_per_env)
     for group in ("robot", "sensors"):
-        num_envs, frames_per_env = shape[group]
+        num_envs, frames_per_env = budget.collector_shape(group)
         r = loop_rate(env_cfg, group, a.batches, num_envs, frames_per_env, a.width, upb)
         c = ceiling(env_cfg, group, max(5, a.batches // 4), num_envs, frames_per_env, a.width, upb)
         r.update(group=group, num_envs=num_envs, frames_per_env=frames_per_env, network_only_s_per_batch=c,

@@ -44,9 +44,13 @@ def run_dir_of(name: str, seed: int) -> Path:
     return HERE / "runs" / f"{name}_s{seed}"
 
 
+def finished(name: str, seed: int) -> bool:
+    return (run_dir_of(name, seed) / "results.json").is_file()
+
+
 def run_setting(name: str, seed: int, budget: str, extra: list[str], threads: int) -> Path:
     run_dir = run_dir_of(name, seed)
-    if (run_dir / "results.json").is_file():
+    if finished(name, seed):
         return run_dir
     cmd = [sys.executable, "-m", "cppomdp_rl", f"+experiment={name}", f"budget={budget}", f"seed={seed}",
            "progress=false", f"threads={threads}", f"hydra.run.dir={run_dir}"]
@@ -96,7 +100,7 @@ def main(argv=None) -> int:
     longest_first = sorted(settings, key=lambda r: r[1] not in ("cjcc", "djcc"))
     t0 = time.time()
     threads = 1 if a.jobs > 1 else 0
-    trained = [r for r in settings if not (run_dir_of(f"{r[1]}_{r[0]}", r[2]) / "results.json").is_file()]
+    trained = [r for r in settings if not finished(f"{r[1]}_{r[0]}", r[2])]
     with ThreadPoolExecutor(a.jobs) as pool:
         dirs = dict(zip(longest_first, pool.map(
             lambda r: run_setting(f"{r[1]}_{r[0]}", r[2], a.budget, a.extra, threads), longest_first)))

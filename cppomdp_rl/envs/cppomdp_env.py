@@ -36,6 +36,7 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
+from . import fused
 from .channels import CHANNELS
 from .config import EnvConfig
 from .grid import FREE, OBSTACLE, UNKNOWN, Grid
@@ -52,6 +53,7 @@ class CPPOMDPEnv(EnvBase):
         device: str | torch.device = "cpu",
         seed: int | None = None,
         record_heatmaps: bool = False,
+        backend: str = "auto",
         **env_kwargs,
     ):
         if config is not None and env_kwargs:
@@ -59,8 +61,9 @@ class CPPOMDPEnv(EnvBase):
         cfg = config.validate() if config is not None else EnvConfig.from_kwargs(**env_kwargs)
         if not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs={num_envs!r} is invalid: must be an integer >= 1")
+        backend = fused.resolve(backend, device)  # before any work: a bad value raises here
         super().__init__(batch_size=torch.Size([num_envs]), device=torch.device(device))
-        self.cfg, self.B = cfg, num_envs
+        self.cfg, self.B, self.backend = cfg, num_envs, backend
         dev = self.device
         self.grid = Grid(cfg.N, cfg.blocks_per_side, cfg.v_l, dev)
         self.scenario = SCENARIOS[cfg.task](cfg, self.grid, num_envs)
@@ -94,6 +97,11 @@ class CPPOMDPEnv(EnvBase):
         self.ep_return = z(B, dtype=torch.float32)
         self.ep_tx, self.ep_coll, self.ep_deliv = z(B), z(B), z(B)
         self._rows = torch.arange(B, device=dev)
+        self._batch_B, self._batch_BG = torch.Size([B]), torch.Size([B, G])
+        # Placeholders for the fused step's arguments a task does not have.
+        self._none_long, self._none_u8 = z(0), z(0, dtype=torch.uint8)
+        self._none_bool, self._none_f32 = z(0, dtype=torch.bool), z(0, dtype=torch.float32)
+        self._block_cells = self.grid.block_cells.contiguous()  # a strided view of a nonzero() result
 
     @property
     def belief(self) -> torch.Tensor:
@@ -212,6 +220,16 @@ class CPPOMDPEnv(EnvBase):
         mask = None if tensordict is None else tensordict.get("_reset", None)
         mask = torch.ones(B, dtype=torch.bool, device=dev) if mask is None else mask.reshape(B).to(dev)
         rows = mask.nonzero().squeeze(-1)
+        if self.backend == "fused":
+            self._reset_fused(mask, rows.numel())
+        else:
+            self._reset_tensors(mask, rows)
+        if self.record_heatmaps:
+            self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[rows]), minlength=N * N)
+        return self._wrap() if self.backend == "fused" else self._observe()
+
+    def _reset_tensors(self, mask: torch.Tensor, rows: torch.Tensor):
+        B, N, dev = self.B, self.cfg.N, self.device
         n = rows.numel()
         start_x = torch.randint(N, (n,), generator=self.rng, device=dev)
         vessel_x = torch.randint(N, (n,), generator=self.rng, device=dev)
@@ -229,13 +247,41 @@ class CPPOMDPEnv(EnvBase):
         oracle = self.cfg.channel == "oracle"
         self._sense_and_receive(obs, None if oracle else self.pos.new_empty(B, 0), rows=rows)
         self.obs = obs
-        if self.record_heatmaps:
-            self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[rows]), minlength=N * N)
-        out = self._observe()
-        out.update(self._done_td())
-        return out
+
+    def _reset_fused(self, mask: torch.Tensor, n: int):
+        """`_reset_tensors` in one C++ loop, with the same random draws in the same order."""
+        cfg, sc, N, dev = self.cfg, self.scenario, self.cfg.N, self.device
+        start_x = torch.randint(N, (n,), generator=self.rng, device=dev)
+        vessel_x = torch.randint(N, (n,), generator=self.rng, device=dev)
+        draws = torch.randint(N, (n, *sc.moving_shape), generator=self.rng, device=dev)  # as Scenario.reset
+        new = [torch.empty_like(t) for t in (self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx,
+                                             self.ep_coll, self.ep_deliv)]
+        obs = torch.empty_like(self.obs)
+        a = self._fused_args()
+        fused.load().fused_reset(
+            mask.contiguous(), start_x, vessel_x, draws, self.pos, self.vessel, a["openings"], a["walls"],
+            a["wall_of_row"], a["targets"], a["active"], self.k, self.terminated, self.truncated, self.ep_return,
+            self.ep_tx, self.ep_coll, self.ep_deliv, *new, self.window_collided, self.map, self.obs, obs,
+            self.grid.fov_cells, N, a["task"], a["T"], a["channel"], cfg.blocks_per_side, cfg.aoi_max,
+            cfg.targets_left_in_obs, cfg.robot_cell_stays_free)
+        self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new
+        self.obs = obs
+
+    def _fused_args(self) -> dict:
+        """The task state and codes the C++ loops take (empty tensors for what the task lacks)."""
+        cfg, sc = self.cfg, self.scenario
+        debris = cfg.task == "debris"
+        return {
+            "task": 0 if debris else 1, "T": 0 if debris else cfg.n_targets,
+            "channel": ("centralized", "distributed", "oracle").index(cfg.channel),
+            "openings": sc.openings if debris else self._none_long, "walls": sc.walls if debris else self._none_u8,
+            "wall_of_row": sc.wall_of_row if debris else self._none_long,
+            "targets": self._none_long if debris else sc.targets, "active": self._none_bool if debris else sc.active,
+        }
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        if self.backend == "fused":
+            return self._step_fused(tensordict)
         cfg, grid, B = self.cfg, self.grid, self.B
         live = ~self.done
         comm = live & (self.k % cfg.K_p == 0)
@@ -290,14 +336,45 @@ class CPPOMDPEnv(EnvBase):
             self.heat_visits += torch.bincount(grid.cell_id(self.pos[live]), minlength=cfg.N**2)
             self.heat_blocks += torch.bincount(d.block[d.block >= 0], minlength=cfg.C)
 
-        out = self._observe()
-        out.update(self._done_td())
-        out.set(("robot", "reward"), reward[:, None])
-        out.set(("sensors", "reward"), sensor_reward[..., None])
-        return out
+        return self._observe(reward[:, None], sensor_reward[..., None])
+
+    def _step_fused(self, tensordict: TensorDictBase) -> TensorDictBase:
+        """The same slot as `_step`, as two C++ loops over the grids (envs/fused/step.cpp), with the
+        drift's random numbers drawn here between them, as `_step` draws them."""
+        cfg, B, G, dev = self.cfg, self.B, self.G, self.device
+        kernels, a = fused.load(), self._fused_args()
+        action = tensordict.get(("robot", "action")).reshape(B).long().contiguous()
+        sensor_action = tensordict.get(("sensors", "action")).reshape(B, G).long().contiguous()
+        reward, k = torch.empty(B, device=dev), torch.empty_like(self.k)
+        live, comm, success, drift = (torch.empty(B, dtype=torch.bool, device=dev) for _ in range(4))
+        kernels.fused_move(action, self.pos, self.vessel, self.k, self.terminated, self.truncated, self.map,
+                           a["wall_of_row"], a["openings"], a["targets"], a["active"], reward, live, comm, success,
+                           k, drift, cfg.N, cfg.K, cfg.K_p, a["task"], a["T"], cfg.retreat_penalty,
+                           cfg.sigma_schedule == "progress", cfg.rho, cfg.sigma)
+        # The drift uniforms for the drifting grids, as Scenario.drift -> DriftSampler draws them.
+        n = int(drift.sum())
+        shape = (n, *self.scenario.moving_shape)
+        u = torch.rand(shape, generator=self.rng, device=dev) if n else self._none_f32
+        # Outputs may alias the state: new tensors, never writes into returned ones.
+        new = [torch.empty_like(t) for t in (self.terminated, self.truncated, self.ep_return, self.ep_tx,
+                                             self.ep_coll, self.ep_deliv)]
+        obs, block, sensor_reward = torch.empty_like(self.obs), torch.empty_like(self.k), torch.empty(B, G, device=dev)
+        kernels.fused_observe(drift, u, self.scenario.drifter.cdf, self.pos, self.vessel, a["openings"], a["walls"],
+                              a["wall_of_row"], a["targets"], a["active"], self.map, sensor_action, live, comm,
+                              success, reward, k, self.obs, obs, self.grid.fov_cells, self._block_cells,
+                              self.window_collided, sensor_reward, self.terminated, self.truncated, self.ep_return,
+                              self.ep_tx, self.ep_coll, self.ep_deliv, *new, block, cfg.N, cfg.K, cfg.K_p,
+                              a["task"], a["T"], a["channel"], cfg.blocks_per_side, cfg.aoi_max,
+                              cfg.targets_left_in_obs, cfg.robot_cell_stays_free, cfg.eta)
+        self.k, self.obs = k, obs
+        self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new
+        if self.record_heatmaps:
+            self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[live]), minlength=cfg.N**2)
+            self.heat_blocks += torch.bincount(block[block >= 0], minlength=cfg.C)
+        return self._wrap(reward[:, None], sensor_reward[..., None])
 
     # ------------------------------------------------------------------ outputs
-    def _observe(self) -> TensorDict:
+    def _observe(self, robot_reward=None, sensor_reward=None) -> TensorDict:
         """Completes the fresh buffer `self.obs` (one-hots, sensor views) and wraps the outputs."""
         B, G, N = self.B, self.G, self.cfg.N
         N2 = N * N
@@ -314,27 +391,38 @@ class CPPOMDPEnv(EnvBase):
         if G > 1:
             sensors[:, 1:, :4] = sensors[:, :1, :4]
         sensors[:, :, 4] = self.channel.views(self.map)
-        robot = sensors[:, 0, :4]
-        comm = (self.k % self.cfg.K_p == 0)[:, None, None].expand(B, G, 1)
-        n_step = self.k[:, None]
-        episode = TensorDict(
-            {
-                "n_step": n_step, "success": self.terminated[:, None], "return": self.ep_return[:, None],
-                "transmissions": self.ep_tx[:, None], "collisions": self.ep_coll[:, None],
-                "deliveries": self.ep_deliv[:, None],
-            },
-            batch_size=[B],
-        )
-        return TensorDict(
-            {
-                "robot": TensorDict({"observation": robot.view(B, 4, N, N)}, batch_size=[B]),
-                "sensors": TensorDict({"observation": sensors.view(B, G, 5, N, N), "comm_slot": comm}, batch_size=[B, G]),
-                "episode": episode,
-                "slot": n_step.clone(),
-            },
-            batch_size=[B],
-            device=self.device,
-        )
+        return self._wrap(robot_reward, sensor_reward)
+
+    def _wrap(self, robot_reward=None, sensor_reward=None) -> TensorDict:
+        """The outputs of both groups, as views of the completed buffer `self.obs`, with the done
+        flags and (after a step) the rewards."""
+        B, G, N = self.B, self.G, self.cfg.N
+        sensors, n_step = self.obs, self.k[:, None]
+        robot = {"observation": sensors[:, 0, :4].view(B, 4, N, N)}
+        sensor = {
+            "observation": sensors.view(B, G, 5, N, N),
+            "comm_slot": (self.k % self.cfg.K_p == 0)[:, None, None].expand(B, G, 1),
+        }
+        if robot_reward is not None:
+            robot["reward"], sensor["reward"] = robot_reward, sensor_reward
+        # TensorDict._new_unsafe skips the per-entry validation and device moves of TensorDict(...),
+        # ~0.3 ms a call at B = 4096: every entry here is made by this env with its spec's shape,
+        # dtype and device (tests/test_env_specs.py checks them against the specs).
+        td, dev, bB = TensorDict._new_unsafe, self.device, self._batch_B
+        episode = {
+            "n_step": n_step, "success": self.terminated[:, None], "return": self.ep_return[:, None],
+            "transmissions": self.ep_tx[:, None], "collisions": self.ep_coll[:, None],
+            "deliveries": self.ep_deliv[:, None],
+        }
+        return td({
+            "robot": td(robot, bB, dev, nested=False),
+            "sensors": td(sensor, self._batch_BG, dev, nested=False),
+            "episode": td(episode, bB, dev, nested=False),
+            "slot": n_step.clone(),
+            "done": (self.terminated | self.truncated)[:, None],
+            "terminated": self.terminated[:, None],
+            "truncated": self.truncated[:, None],
+        }, bB, dev, nested=False)
 
     def _reset_proc_data(self, tensordict, tensordict_reset):
         # `_reset` returns every grid's observation (the grids not reset get their current one), so
@@ -347,6 +435,3 @@ class CPPOMDPEnv(EnvBase):
             return tensordict_reset
         tensordict.pop("_reset", None)
         return tensordict.update(tensordict_reset)
-
-    def _done_td(self) -> dict:
-        return {"done": self.done[:, None], "terminated": self.terminated[:, None], "truncated": self.truncated[:, None]}

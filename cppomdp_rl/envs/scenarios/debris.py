@@ -10,6 +10,7 @@ from .base import Scenario, closer
 
 class Debris(Scenario):
     name = "debris"
+    moving_shape = (3,)  # the opening z_j of each wall
 
     def __init__(self, cfg, grid, batch):
         super().__init__(cfg, grid, batch)

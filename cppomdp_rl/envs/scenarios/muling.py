@@ -14,6 +14,7 @@ class Muling(Scenario):
     def __init__(self, cfg, grid, batch):
         super().__init__(cfg, grid, batch)
         T = cfg.n_targets
+        self.moving_shape = (T, 2)  # the (x, y) of each target
         self.targets = torch.zeros(batch, T, 2, dtype=torch.long, device=self.device)  # (x, y)
         self.active = torch.zeros(batch, T, dtype=torch.bool, device=self.device)
 

@@ -1,0 +1,66 @@
+"""The fused CPU step: `step.cpp`, built on first use by torch.utils.cpp_extension.
+
+`CPPOMDPEnv(backend="fused")` runs each slot as two C++ loops over the grids instead of ~150
+tensor ops (README, "Environment throughput"); `backend="torch"` is the tensor step, which runs
+on any device; `backend="auto"` (the default) takes the fused step on the CPU when it builds.
+The first build takes ~30 s (a C++ compiler and ninja are needed) and is cached by torch in
+TORCH_EXTENSIONS_DIR (default ~/.cache/torch_extensions).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+import warnings
+from pathlib import Path
+
+BACKENDS = ("auto", "fused", "torch")
+_module = None
+_error: Exception | None = None
+
+
+def load():
+    """The compiled module (built once per machine, loaded once per process); raises on failure."""
+    global _module, _error
+    if _module is None and _error is None:
+        try:
+            # pip's ninja lives next to the interpreter, which need not be on PATH (make uses .venv/bin/python).
+            if shutil.which("ninja") is None:
+                os.environ["PATH"] = str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", "")
+            from torch.utils.cpp_extension import load as build
+
+            _module = build(
+                name="cppomdp_fused_step",
+                sources=[str(Path(__file__).with_name("step.cpp"))],
+                # No fused multiply-add: the float32 rewards must round exactly as the tensor step's.
+                # -fopenmp: at::parallel_for is inline OpenMP code, serial without it; the libgomp.so.1
+                # it links against is the one torch has already loaded (same soname), not a second one.
+                extra_cflags=["-O3", "-ffp-contract=off", "-fopenmp"],
+                extra_ldflags=["-fopenmp"],
+                verbose=False,
+            )
+        except Exception as e:  # noqa: BLE001 - any build failure means "no fused step here"
+            _error = e
+    if _module is None:
+        raise RuntimeError(f"the fused CPU step could not be built: {_error}") from _error
+    return _module
+
+
+def resolve(backend: str, device) -> str:
+    """The backend an env on `device` will use: 'fused' or 'torch'."""
+    if backend not in BACKENDS:
+        raise ValueError(f"backend={backend!r} is invalid: must be one of {BACKENDS}")
+    on_cpu = str(device).startswith("cpu")
+    if backend == "fused":
+        if not on_cpu:
+            raise ValueError(f"backend='fused' runs on the CPU only, not on device={str(device)!r}; use 'torch' or 'auto'")
+        load()
+        return "fused"
+    if backend == "auto" and on_cpu:
+        try:
+            load()
+            return "fused"
+        except RuntimeError as e:
+            warnings.warn(f"{e}; using the tensor step (backend='torch')", stacklevel=3)
+    return "torch"

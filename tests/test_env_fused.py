@@ -1,0 +1,74 @@
+"""The fused C++ step (envs/fused/step.cpp) against the tensor step: the same trajectories, bit for bit.
+
+Every other env test runs on the default backend ('auto', the fused step on the CPU); this file
+ties it to the tensor step, which is the reference written op for op after SPEC.md.
+"""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from _helpers import TASK_CHANNELS
+from cppomdp_rl import CPPOMDPEnv
+from cppomdp_rl.envs import fused
+
+OPTIONS = {
+    "spec": {},
+    "all_extras": {"retreat_penalty": True, "sigma_schedule": "progress", "targets_left_in_obs": True},
+    "small": {"robot_cell_stays_free": False, "K": 30, "K_p": 3, "aoi_cap": 7, "eta": 0.5, "v_l": 2.0},
+}
+
+
+def trajectory(backend: str, task: str, channel: str, steps: int = 150, B: int = 24, **kw):
+    """Outputs of `steps` slots of step_and_maybe_reset under a fixed random policy (resets included)."""
+    env = CPPOMDPEnv(task=task, channel=channel, num_envs=B, seed=5, backend=backend, record_heatmaps=True, **kw)
+    assert env.backend == backend
+    gen = torch.Generator().manual_seed(9)
+    td, outs = env.reset(), []
+    for _ in range(steps):
+        td["robot", "action"] = torch.randint(4, (B,), generator=gen)
+        if channel == "distributed":  # sparse talk, so that single deliveries and collisions both happen
+            td["sensors", "action"] = (torch.rand(B, env.G, generator=gen) < 0.12).long()
+        else:
+            td["sensors", "action"] = torch.randint(env.cfg.sensor_actions, (B, env.G), generator=gen)
+        nxt, td = env.step_and_maybe_reset(td)
+        outs.append(nxt.clone())
+    return outs, env.heatmaps(), env
+
+
+@pytest.mark.parametrize("option", sorted(OPTIONS))
+@pytest.mark.parametrize("task,channel", TASK_CHANNELS)
+def test_fused_step_equals_tensor_step(task, channel, option):
+    kw = dict(OPTIONS[option])
+    if option == "small" and task == "muling":
+        kw["n_targets"] = 1
+    ref, ref_heat, ref_env = trajectory("torch", task, channel, **kw)
+    got, got_heat, got_env = trajectory("fused", task, channel, **kw)
+    for t, (a, b) in enumerate(zip(ref, got)):
+        for key in a.keys(include_nested=True, leaves_only=True):
+            assert torch.equal(a.get(key), b.get(key)), f"slot {t}: {key} differs"
+    for key in ref_heat:
+        assert torch.equal(ref_heat[key], got_heat[key]), key
+    for key in ("pos", "vessel", "map", "window_collided"):
+        assert torch.equal(getattr(ref_env, key), getattr(got_env, key)), key
+    # The comparison has power: episodes ended (by success or by K), and the channel delivered.
+    done = torch.stack([o["next", "done"] for o in ref])
+    assert done.sum() >= ref_env.B
+    if channel != "oracle":
+        assert torch.stack([o["next", "episode", "deliveries"] for o in ref]).max() > 0
+    if channel == "distributed":
+        assert torch.stack([o["next", "episode", "collisions"] for o in ref]).max() > 0
+
+
+def test_backend_is_validated_before_any_work():
+    with pytest.raises(ValueError, match="backend='nope'"):
+        CPPOMDPEnv(num_envs=2, backend="nope")
+    with pytest.raises(ValueError, match="device='cuda'"):
+        CPPOMDPEnv(num_envs=2, backend="fused", device="cuda")
+
+
+def test_auto_takes_the_fused_step_on_the_cpu():
+    assert fused.resolve("auto", "cpu") == "fused"
+    assert fused.resolve("auto", "cuda:0") == "torch"
+    assert CPPOMDPEnv(num_envs=2).backend == "fused"

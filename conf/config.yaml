@@ -13,6 +13,7 @@ defaults:
 experiment: ${strategy.name}_${env.task}
 seed: 0
 device: cpu
+env_backend: auto         # the simulator's step: fused (C++, CPU), torch (tensor ops, any device) or auto
 env:
   channel: ${strategy.channel}
 

@@ -15,6 +15,7 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
 from .envs.config import EnvConfig
+from .envs.fused import BACKENDS
 from .learners.dqn import DQNConfig
 from .learners.networks import ROBOT_ONLY
 from .senders import SENDERS
@@ -69,6 +70,9 @@ class TrainConfig:
     progress: bool = True  # console progress bar
     figures: bool = True
     threads: int = 0  # torch intra-op threads; 0 keeps torch's default
+    # The simulator's step: "fused" (C++ loops, CPU only), "torch" (tensor ops, any device) or
+    # "auto" (fused on the CPU when it builds). The same trajectories either way, bit for bit.
+    env_backend: str = "auto"
 
 
 def register_configs() -> None:
@@ -110,6 +114,7 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     need(b.n_rounds >= 1, "budget.n_rounds", b.n_rounds, ">= 1")
     need(cfg.device == "cpu" or cfg.device.startswith("cuda"), "device", cfg.device, "'cpu' or 'cuda[:i]'")
     need(cfg.threads >= 0, "threads", cfg.threads, ">= 0")
+    need(cfg.env_backend in BACKENDS, "env_backend", cfg.env_backend, f"one of {BACKENDS}")
     return cfg
 
 

@@ -34,6 +34,7 @@ class EvaluateConfig:
     num_envs: int = 500
     seed: int = 12345
     device: str = "cpu"
+    env_backend: str = "auto"  # the simulator's step (see TrainConfig.env_backend)
     out: Optional[str] = None
     env: EnvConfig = field(default_factory=EnvConfig)
 
@@ -73,7 +74,7 @@ def run(ec: EvaluateConfig) -> dict:
         robot = "oracle" if ec.robot == "oracle" else RandomRobot(seed=ec.seed)
         sender = make_sender(ec.sender, env_cfg, seed=ec.seed)
         label = f"{ec.robot} robot, {ec.sender} sender, {env_cfg.task}/{env_cfg.channel}"
-    res = evaluate(env_cfg, robot, sender, ec.n_test, ec.num_envs, ec.seed, ec.device)
+    res = evaluate(env_cfg, robot, sender, ec.n_test, ec.num_envs, ec.seed, ec.device, ec.env_backend)
     print(f"{label}: {res['episodes']} episodes")
     print("N_step mean {n_step_mean:.2f}  p5 {n_step_p5:.0f}  p25 {n_step_p25:.0f}  median {n_step_p50:.0f}  "
           "p75 {n_step_p75:.0f}  p95 {n_step_p95:.0f}  success {success_rate:.1%}  "

@@ -72,3 +72,25 @@ def test_auto_takes_the_fused_step_on_the_cpu():
     assert fused.resolve("auto", "cpu") == "fused"
     assert fused.resolve("auto", "cuda:0") == "torch"
     assert CPPOMDPEnv(num_envs=2).backend == "fused"
+
+
+def test_a_new_scenario_runs_on_the_tensor_step(monkeypatch):
+    """Extending the model: a scenario the C++ loops do not know falls back to 'torch' under 'auto'
+    and is refused by 'fused', with a message that names the way out."""
+    from cppomdp_rl.envs import cppomdp_env
+    from cppomdp_rl.envs.scenarios import Muling
+
+    class Drifting(Muling):
+        pass
+
+    monkeypatch.setitem(cppomdp_env.SCENARIOS, "muling", Drifting)
+    assert CPPOMDPEnv(num_envs=2, task="muling").backend == "torch"
+    with pytest.raises(ValueError, match="built-in scenarios"):
+        CPPOMDPEnv(num_envs=2, task="muling", backend="fused")
+
+
+def test_train_config_rejects_an_unknown_backend():
+    from cppomdp_rl.config import TrainConfig, validate
+
+    with pytest.raises(ValueError, match="env_backend='gpu'"):
+        validate(TrainConfig(env_backend="gpu"))

@@ -1,8 +1,10 @@
 """Env throughput benchmark: robot-slots per second through `EnvBase.step`, observations included.
 
-For each channel and B in --sizes, random actions are stepped with `step_and_maybe_reset` (what a
-collector calls). In the same run, the same dynamics run as a plain per-environment Python loop
-(B single-grid envs stepped one after another) and the ratio is reported. Writes JSON.
+For each backend (the fused C++ step and the tensor step), channel and B in --sizes, random actions
+are stepped with `step_and_maybe_reset` (what a collector calls), --repeats windows of --seconds
+each; the median window is reported, and the best. In the same run, the same dynamics run as a
+plain per-environment Python loop (B single-grid envs stepped one after another, same backend)
+and the ratio is reported. Writes JSON.
 
     python -m cppomdp_rl.bench.env_throughput --out bench_results/env_throughput.json
 """
@@ -18,11 +20,11 @@ from pathlib import Path
 
 import torch
 
-from ..envs import CPPOMDPEnv
+from ..envs import CPPOMDPEnv, fused
 
 
-def batched_rate(task: str, channel: str, B: int, seconds: float, device: str) -> float:
-    env = CPPOMDPEnv(task=task, channel=channel, num_envs=B, device=device, seed=0)
+def batched_rate(task: str, channel: str, B: int, seconds: float, device: str, backend: str = "auto") -> float:
+    env = CPPOMDPEnv(task=task, channel=channel, num_envs=B, device=device, seed=0, backend=backend)
     td = env.reset()
     actions = [env.full_action_spec.rand() for _ in range(8)]
     steps, t0 = 0, None
@@ -41,10 +43,10 @@ def batched_rate(task: str, channel: str, B: int, seconds: float, device: str) -
     return B * (steps - steps0) / (time.perf_counter() - t0)
 
 
-def loop_rate(task: str, channel: str, B: int, seconds: float) -> float:
+def loop_rate(task: str, channel: str, B: int, seconds: float, backend: str = "auto") -> float:
     """The per-environment baseline: B separate one-grid envs, stepped in a Python loop."""
     n = min(B, 64)  # the per-env cost does not depend on B; 64 envs measure it
-    envs = [CPPOMDPEnv(task=task, channel=channel, num_envs=1, seed=i) for i in range(n)]
+    envs = [CPPOMDPEnv(task=task, channel=channel, num_envs=1, seed=i, backend=backend) for i in range(n)]
     tds = [e.reset() for e in envs]
     slots, t0 = 0, time.perf_counter()
     while time.perf_counter() - t0 < seconds:
@@ -60,19 +62,29 @@ def main(argv=None):
     ap.add_argument("--sizes", default="1,64,1024,4096")
     ap.add_argument("--channels", default="centralized,distributed,oracle")
     ap.add_argument("--task", default="muling")
-    ap.add_argument("--seconds", type=float, default=2.0)
+    ap.add_argument("--seconds", type=float, default=1.0)
+    ap.add_argument("--repeats", type=int, default=3, help="windows per setting; the median is reported")
+    ap.add_argument("--backends", default="fused,torch")
     ap.add_argument("--device", default="cpu")
     ap.add_argument("--out", default="bench_results/env_throughput.json")
     a = ap.parse_args(argv)
     sizes = [int(s) for s in a.sizes.split(",")]
+    if a.seconds <= 0 or a.repeats < 1:
+        raise ValueError(f"--seconds={a.seconds} and --repeats={a.repeats} must be > 0 and >= 1")
+    for backend in a.backends.split(","):
+        fused.resolve(backend, a.device)  # a bad name, or 'fused' off the CPU, fails before any work
     rows = []
-    for channel in a.channels.split(","):
-        loop = loop_rate(a.task, channel, max(sizes), a.seconds)
-        for B in sizes:
-            rate = batched_rate(a.task, channel, B, a.seconds, a.device)
-            rows.append({"task": a.task, "channel": channel, "B": B, "robot_slots_per_s": rate,
-                         "loop_robot_slots_per_s": loop, "speedup_vs_loop": rate / loop})
-            print(f"{channel:12s} B={B:5d}  {rate:12,.0f} slots/s   loop {loop:9,.0f}   x{rate / loop:7.1f}", flush=True)
+    for backend in a.backends.split(","):
+        for channel in a.channels.split(","):
+            loop = loop_rate(a.task, channel, max(sizes), a.seconds, backend)
+            for B in sizes:
+                rates = sorted(batched_rate(a.task, channel, B, a.seconds, a.device, backend) for _ in range(a.repeats))
+                rate = rates[len(rates) // 2]
+                rows.append({"backend": backend, "task": a.task, "channel": channel, "B": B,
+                             "robot_slots_per_s": rate, "robot_slots_per_s_best": rates[-1],
+                             "loop_robot_slots_per_s": loop, "speedup_vs_loop": rate / loop})
+                print(f"{backend:6s} {channel:12s} B={B:5d}  {rate:12,.0f} slots/s (best {rates[-1]:12,.0f})"
+                      f"   loop {loop:9,.0f}   x{rate / loop:7.1f}", flush=True)
     result = {
         "benchmark": "env_throughput", "device": a.device, "machine": platform.processor() or platform.machine(),
         "cpus": os.cpu_count(), "torch_threads": torch.get_num_threads(), "torch": torch.__version__, "rows": rows,

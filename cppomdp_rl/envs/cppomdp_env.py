@@ -61,7 +61,9 @@ class CPPOMDPEnv(EnvBase):
         cfg = config.validate() if config is not None else EnvConfig.from_kwargs(**env_kwargs)
         if not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs={num_envs!r} is invalid: must be an integer >= 1")
-        backend = fused.resolve(backend, device)  # before any work: a bad value raises here
+        # Before any work: a bad value raises here. The fused step knows only the built-in classes.
+        builtin = fused.supports(SCENARIOS[cfg.task], CHANNELS[cfg.channel])
+        backend = fused.resolve(backend, device, builtin)
         super().__init__(batch_size=torch.Size([num_envs]), device=torch.device(device))
         self.cfg, self.B, self.backend = cfg, num_envs, backend
         dev = self.device
@@ -226,7 +228,7 @@ class CPPOMDPEnv(EnvBase):
             self._reset_tensors(mask, rows)
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[rows]), minlength=N * N)
-        return self._wrap() if self.backend == "fused" else self._observe()
+        return self._wrap(None, None, *self._fused_flags) if self.backend == "fused" else self._observe()
 
     def _reset_tensors(self, mask: torch.Tensor, rows: torch.Tensor):
         B, N, dev = self.B, self.cfg.N, self.device
@@ -255,17 +257,17 @@ class CPPOMDPEnv(EnvBase):
         vessel_x = torch.randint(N, (n,), generator=self.rng, device=dev)
         draws = torch.randint(N, (n, *sc.moving_shape), generator=self.rng, device=dev)  # as Scenario.reset
         new = [torch.empty_like(t) for t in (self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx,
-                                             self.ep_coll, self.ep_deliv)]
+                                             self.ep_coll, self.ep_deliv, self.terminated, self.terminated)]
         obs = torch.empty_like(self.obs)
         a = self._fused_args()
         fused.load().fused_reset(
             mask.contiguous(), start_x, vessel_x, draws, self.pos, self.vessel, a["openings"], a["walls"],
             a["wall_of_row"], a["targets"], a["active"], self.k, self.terminated, self.truncated, self.ep_return,
             self.ep_tx, self.ep_coll, self.ep_deliv, *new, self.window_collided, self.map, self.obs, obs,
-            self.grid.fov_cells, N, a["task"], a["T"], a["channel"], cfg.blocks_per_side, cfg.aoi_max,
+            self.grid.fov_cells, N, cfg.K_p, a["task"], a["T"], a["channel"], cfg.blocks_per_side, cfg.aoi_max,
             cfg.targets_left_in_obs, cfg.robot_cell_stays_free)
-        self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new
-        self.obs = obs
+        self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new[:7]
+        self.obs, self._fused_flags = obs, new[7:]
 
     def _fused_args(self) -> dict:
         """The task state and codes the C++ loops take (empty tensors for what the task lacks)."""
@@ -357,21 +359,21 @@ class CPPOMDPEnv(EnvBase):
         u = torch.rand(shape, generator=self.rng, device=dev) if n else self._none_f32
         # Outputs may alias the state: new tensors, never writes into returned ones.
         new = [torch.empty_like(t) for t in (self.terminated, self.truncated, self.ep_return, self.ep_tx,
-                                             self.ep_coll, self.ep_deliv)]
+                                             self.ep_coll, self.ep_deliv, self.terminated, self.terminated)]
         obs, block, sensor_reward = torch.empty_like(self.obs), torch.empty_like(self.k), torch.empty(B, G, device=dev)
         kernels.fused_observe(drift, u, self.scenario.drifter.cdf, self.pos, self.vessel, a["openings"], a["walls"],
                               a["wall_of_row"], a["targets"], a["active"], self.map, sensor_action, live, comm,
                               success, reward, k, self.obs, obs, self.grid.fov_cells, self._block_cells,
                               self.window_collided, sensor_reward, self.terminated, self.truncated, self.ep_return,
-                              self.ep_tx, self.ep_coll, self.ep_deliv, *new, block, cfg.N, cfg.K, cfg.K_p,
+                              self.ep_tx, self.ep_coll, self.ep_deliv, *new[:6], block, *new[6:], cfg.N, cfg.K, cfg.K_p,
                               a["task"], a["T"], a["channel"], cfg.blocks_per_side, cfg.aoi_max,
                               cfg.targets_left_in_obs, cfg.robot_cell_stays_free, cfg.eta)
-        self.k, self.obs = k, obs
-        self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new
+        self.k, self.obs, self._fused_flags = k, obs, new[6:]
+        self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new[:6]
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[live]), minlength=cfg.N**2)
             self.heat_blocks += torch.bincount(block[block >= 0], minlength=cfg.C)
-        return self._wrap(reward[:, None], sensor_reward[..., None])
+        return self._wrap(reward[:, None], sensor_reward[..., None], *self._fused_flags)
 
     # ------------------------------------------------------------------ outputs
     def _observe(self, robot_reward=None, sensor_reward=None) -> TensorDict:
@@ -393,15 +395,18 @@ class CPPOMDPEnv(EnvBase):
         sensors[:, :, 4] = self.channel.views(self.map)
         return self._wrap(robot_reward, sensor_reward)
 
-    def _wrap(self, robot_reward=None, sensor_reward=None) -> TensorDict:
+    def _wrap(self, robot_reward=None, sensor_reward=None, done=None, comm=None) -> TensorDict:
         """The outputs of both groups, as views of the completed buffer `self.obs`, with the done
-        flags and (after a step) the rewards."""
+        flags and (after a step) the rewards; `done` and `comm` [B] (this slot is a communication
+        slot) are computed here unless given (the fused step writes them)."""
         B, G, N = self.B, self.G, self.cfg.N
-        sensors, n_step = self.obs, self.k[:, None]
+        sensors, n_step = self.obs, self.k.unsqueeze(1)
+        done = self.terminated | self.truncated if done is None else done
+        comm = self.k % self.cfg.K_p == 0 if comm is None else comm
         robot = {"observation": sensors[:, 0, :4].view(B, 4, N, N)}
         sensor = {
             "observation": sensors.view(B, G, 5, N, N),
-            "comm_slot": (self.k % self.cfg.K_p == 0)[:, None, None].expand(B, G, 1),
+            "comm_slot": comm.view(B, 1, 1).expand(B, G, 1),
         }
         if robot_reward is not None:
             robot["reward"], sensor["reward"] = robot_reward, sensor_reward
@@ -410,18 +415,18 @@ class CPPOMDPEnv(EnvBase):
         # dtype and device (tests/test_env_specs.py checks them against the specs).
         td, dev, bB = TensorDict._new_unsafe, self.device, self._batch_B
         episode = {
-            "n_step": n_step, "success": self.terminated[:, None], "return": self.ep_return[:, None],
-            "transmissions": self.ep_tx[:, None], "collisions": self.ep_coll[:, None],
-            "deliveries": self.ep_deliv[:, None],
+            "n_step": n_step, "success": self.terminated.unsqueeze(1), "return": self.ep_return.unsqueeze(1),
+            "transmissions": self.ep_tx.unsqueeze(1), "collisions": self.ep_coll.unsqueeze(1),
+            "deliveries": self.ep_deliv.unsqueeze(1),
         }
         return td({
             "robot": td(robot, bB, dev, nested=False),
             "sensors": td(sensor, self._batch_BG, dev, nested=False),
             "episode": td(episode, bB, dev, nested=False),
             "slot": n_step.clone(),
-            "done": (self.terminated | self.truncated)[:, None],
-            "terminated": self.terminated[:, None],
-            "truncated": self.truncated[:, None],
+            "done": done.unsqueeze(1),
+            "terminated": self.terminated.unsqueeze(1),
+            "truncated": self.truncated.unsqueeze(1),
         }, bB, dev, nested=False)
 
     def _reset_proc_data(self, tensordict, tensordict_reset):

@@ -41,11 +41,12 @@ def evaluate(
     num_envs: int,
     seed: int,
     device: str = "cpu",
+    backend: str = "auto",
 ) -> dict:
     """`robot` is a policy module or "oracle" (the planner, which needs the env it plans in)."""
     num_envs = max(1, min(num_envs, n_episodes))
     quota = math.ceil(n_episodes / num_envs)
-    env = CPPOMDPEnv(env_cfg, num_envs=num_envs, device=device, seed=seed, record_heatmaps=True)
+    env = CPPOMDPEnv(env_cfg, num_envs=num_envs, device=device, seed=seed, record_heatmaps=True, backend=backend)
     if robot == "oracle":
         from ..planners import OraclePlanner
 

@@ -59,9 +59,10 @@ def run_experiment(cfg: TrainConfig, run_dir: Path) -> dict:
     eval_seed = (cfg.seed + 1_000_003) % (2**31)  # test grids differ from every training chunk
     robot = trainer.learners["robot"].greedy
     t1 = time.perf_counter()
-    learned = evaluate(cfg.env, robot, trainer.final_sender(eval_seed), b.n_test, b.eval_envs, eval_seed, cfg.device)
+    learned = evaluate(cfg.env, robot, trainer.final_sender(eval_seed), b.n_test, b.eval_envs, eval_seed, cfg.device,
+                       cfg.env_backend)
     planner = evaluate(cfg.env, "oracle", trainer.final_sender(eval_seed), b.planner_n_test or b.n_test, b.eval_envs,
-                       eval_seed, cfg.device)
+                       eval_seed, cfg.device, cfg.env_backend)
     eval_wall = time.perf_counter() - t1
 
     result = {

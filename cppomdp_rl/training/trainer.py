@@ -180,7 +180,7 @@ class Trainer:
         cfg, b = self.cfg, self.cfg.budget
         seed = chunk_seed(cfg.seed, phase.index, chunk)
         num_envs, frames_per_env = b.collector_shape(phase.group)
-        env = CPPOMDPEnv(cfg.env, num_envs=num_envs, device=self.device, seed=seed)
+        env = CPPOMDPEnv(cfg.env, num_envs=num_envs, device=self.device, seed=seed, backend=cfg.env_backend)
         if phase.group == "robot":
             policy = TensorDictSequential(learner.explore, self.sender_for(phase, seed))
             run_env = env

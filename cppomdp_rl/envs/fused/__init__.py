@@ -47,7 +47,15 @@ def load():
     return _module
 
 
-def resolve(backend: str, device) -> str:
+def supports(scenario_cls, channel_cls) -> bool:
+    """True for the scenario and channel classes step.cpp implements (a new one runs on 'torch')."""
+    from ..channels import Centralized, Distributed, Oracle
+    from ..scenarios import Debris, Muling
+
+    return scenario_cls in (Debris, Muling) and channel_cls in (Centralized, Distributed, Oracle)
+
+
+def resolve(backend: str, device, supported: bool = True) -> str:
     """The backend an env on `device` will use: 'fused' or 'torch'."""
     if backend not in BACKENDS:
         raise ValueError(f"backend={backend!r} is invalid: must be one of {BACKENDS}")
@@ -55,9 +63,11 @@ def resolve(backend: str, device) -> str:
     if backend == "fused":
         if not on_cpu:
             raise ValueError(f"backend='fused' runs on the CPU only, not on device={str(device)!r}; use 'torch' or 'auto'")
+        if not supported:
+            raise ValueError("backend='fused' implements only the built-in scenarios and channels; use 'torch' or 'auto'")
         load()
         return "fused"
-    if backend == "auto" and on_cpu:
+    if backend == "auto" and on_cpu and supported:
         try:
             load()
             return "fused"

@@ -221,7 +221,8 @@ void fused_observe(const at::Tensor& drift, const at::Tensor& u, const at::Tenso
                    const at::Tensor& ep_return, const at::Tensor& ep_tx, const at::Tensor& ep_coll,
                    const at::Tensor& ep_deliv, at::Tensor& terminated_out, at::Tensor& truncated_out,
                    at::Tensor& ep_return_out, at::Tensor& ep_tx_out, at::Tensor& ep_coll_out,
-                   at::Tensor& ep_deliv_out, at::Tensor& block_out, int64_t N, int64_t K, int64_t K_p, int64_t task,
+                   at::Tensor& ep_deliv_out, at::Tensor& block_out, at::Tensor& done_out, at::Tensor& comm_next,
+                   int64_t N, int64_t K, int64_t K_p, int64_t task,
                    int64_t T, int64_t channel, int64_t blocks_per_side, int64_t cap, bool targets_left_in_obs,
                    bool robot_cell_stays_free, double eta_d) {
   const int64_t B = pos_t.size(0), N2 = N * N, G = obs.size(1), F = fov_cells.size(1);
@@ -255,6 +256,7 @@ void fused_observe(const at::Tensor& drift, const at::Tensor& u, const at::Tenso
   float* ret_o = ptr<float>(ep_return_out);
   int64_t *tx_o = ptr<int64_t>(ep_tx_out), *coll_o = ptr<int64_t>(ep_coll_out);
   int64_t *deliv_o = ptr<int64_t>(ep_deliv_out), *blk_o = ptr<int64_t>(block_out);
+  bool *done_o = ptr<bool>(done_out), *comm_o = ptr<bool>(comm_next);
 
   // Row of `u` for each drifting grid: torch drew them for drift.nonzero() in row order.
   std::vector<int64_t> u_row(B, -1);
@@ -361,6 +363,8 @@ void fused_observe(const at::Tensor& drift, const at::Tensor& u, const at::Tenso
       blk_o[b] = block;
       term_o[b] = term[b] || success;
       trunc_o[b] = trunc[b] || (live && !success && kn[b] >= K);
+      done_o[b] = term_o[b] || trunc_o[b];
+      comm_o[b] = kn[b] % K_p == 0;
     }
   });
 }
@@ -377,8 +381,9 @@ void fused_reset(const at::Tensor& reset, const at::Tensor& start_x, const at::T
                  const at::Tensor& ep_return, const at::Tensor& ep_tx, const at::Tensor& ep_coll,
                  const at::Tensor& ep_deliv, at::Tensor& k_out, at::Tensor& terminated_out, at::Tensor& truncated_out,
                  at::Tensor& ep_return_out, at::Tensor& ep_tx_out, at::Tensor& ep_coll_out, at::Tensor& ep_deliv_out,
-                 at::Tensor& window_collided, at::Tensor& map, const at::Tensor& obs_prev, at::Tensor& obs,
-                 const at::Tensor& fov_cells, int64_t N, int64_t task, int64_t T, int64_t channel,
+                 at::Tensor& done_out, at::Tensor& comm_next, at::Tensor& window_collided, at::Tensor& map,
+                 const at::Tensor& obs_prev, at::Tensor& obs, const at::Tensor& fov_cells, int64_t N, int64_t K_p,
+                 int64_t task, int64_t T, int64_t channel,
                  int64_t blocks_per_side, int64_t cap, bool targets_left_in_obs, bool robot_cell_stays_free) {
   const int64_t B = pos_t.size(0), N2 = N * N, G = obs.size(1), F = fov_cells.size(1), row = G * 5 * N2;
   const bool* rs = ptr<bool>(reset);
@@ -398,6 +403,7 @@ void fused_reset(const at::Tensor& reset, const at::Tensor& start_x, const at::T
   bool *term_o = ptr<bool>(terminated_out), *trunc_o = ptr<bool>(truncated_out);
   float* ret_o = ptr<float>(ep_return_out);
   int64_t *tx_o = ptr<int64_t>(ep_tx_out), *coll_o = ptr<int64_t>(ep_coll_out), *deliv_o = ptr<int64_t>(ep_deliv_out);
+  bool *done_o = ptr<bool>(done_out), *comm_o = ptr<bool>(comm_next);
   bool* wc = ptr<bool>(window_collided);
   uint8_t* m = ptr<uint8_t>(map);
   const uint8_t* prev = ptr<uint8_t>(obs_prev);
@@ -414,11 +420,13 @@ void fused_reset(const at::Tensor& reset, const at::Tensor& start_x, const at::T
       if (!rs[b]) {
         k_o[b] = kk[b], term_o[b] = term[b], trunc_o[b] = trunc[b], ret_o[b] = ret[b];
         tx_o[b] = tx[b], coll_o[b] = coll[b], deliv_o[b] = deliv[b];
+        done_o[b] = term[b] || trunc[b], comm_o[b] = kk[b] % K_p == 0;
         std::memcpy(ob, prev + b * row, row);
         continue;
       }
       const int64_t r = draw_row[b];
       k_o[b] = 0, term_o[b] = false, trunc_o[b] = false, ret_o[b] = 0.0f, tx_o[b] = 0, coll_o[b] = 0, deliv_o[b] = 0;
+      done_o[b] = false, comm_o[b] = true;
       for (int64_t s = 0; s < G; ++s) wc[G * b + s] = false;
       const int64_t px = sx[r], py = 0;
       p[2 * b] = px, p[2 * b + 1] = py;

@@ -22,7 +22,7 @@ from tensordict.nn import TensorDictSequential
 from torchrl.collectors import Collector
 
 from ..config import BudgetConfig
-from ..envs import CPPOMDPEnv, EnvConfig
+from ..envs import CPPOMDPEnv, EnvConfig, fused
 from ..envs.sensor_decision_env import SensorDecisionEnv
 from ..learners.dqn import DQNConfig, DQNLearner
 from ..senders.base import CommSlotsOnly
@@ -35,9 +35,9 @@ def learners(env_cfg: EnvConfig, width: int, upb: dict) -> tuple[DQNLearner, DQN
 
 
 def loop_rate(env_cfg: EnvConfig, group: str, batches: int, num_envs: int, frames_per_env: int,
-              width: int, upb: dict) -> dict:
+              width: int, upb: dict, backend: str = "auto") -> dict:
     robot, sensors = learners(env_cfg, width, upb)
-    env = CPPOMDPEnv(env_cfg, num_envs=num_envs, seed=0)
+    env = CPPOMDPEnv(env_cfg, num_envs=num_envs, seed=0, backend=backend)
     if group == "robot":
         run_env, policy, learner = env, TensorDictSequential(robot.explore, CommSlotsOnly(sensors.greedy)), robot
     else:
@@ -116,16 +116,18 @@ def main(argv=None):
     ap.add_argument("--sensor-upb", type=int, default=16)
     ap.add_argument("--sensor-num-envs", type=int, default=0, help="grids in the sensor phase (0: --num-envs)")
     ap.add_argument("--sensor-frames-per-env", type=int, default=0, help="decisions per grid and batch (0: --frames-per-env)")
+    ap.add_argument("--env-backend", default="auto", help="the simulator's step: auto, fused or torch")
     ap.add_argument("--out", default="bench_results/training.json")
     a = ap.parse_args(argv)
     env_cfg = EnvConfig(task=a.task, channel=a.channel).validate()
+    fused.resolve(a.env_backend, "cpu")  # a bad name fails before any work
     upb = {"robot": a.robot_upb, "sensors": a.sensor_upb}
     rows = []
     budget = BudgetConfig(num_envs=a.num_envs, frames_per_env=a.frames_per_env, sensor_num_envs=a.sensor_num_envs,
                           sensor_frames_per_env=a.sensor_frames_per_env)
     for group in ("robot", "sensors"):
         num_envs, frames_per_env = budget.collector_shape(group)
-        r = loop_rate(env_cfg, group, a.batches, num_envs, frames_per_env, a.width, upb)
+        r = loop_rate(env_cfg, group, a.batches, num_envs, frames_per_env, a.width, upb, a.env_backend)
         c = ceiling(env_cfg, group, max(5, a.batches // 4), num_envs, frames_per_env, a.width, upb)
         r.update(group=group, num_envs=num_envs, frames_per_env=frames_per_env, network_only_s_per_batch=c,
                  loop_s_per_batch=r["seconds"] / a.batches, fraction_of_ceiling=c / (r["seconds"] / a.batches))
@@ -134,7 +136,7 @@ def main(argv=None):
               f"loop {r['loop_s_per_batch'] * 1e3:6.1f} ms/batch, networks alone {c * 1e3:6.1f} ms/batch "
               f"-> {r['fraction_of_ceiling']:.0%} of the ceiling", flush=True)
     out = {"benchmark": "training", "task": a.task, "channel": a.channel, "num_envs": a.num_envs,
-           "frames_per_env": a.frames_per_env, "torch_threads": torch.get_num_threads(),
+           "frames_per_env": a.frames_per_env, "env_backend": a.env_backend, "torch_threads": torch.get_num_threads(),
            "machine": platform.processor() or platform.machine(), "torch": torch.__version__, "rows": rows}
     Path(a.out).parent.mkdir(parents=True, exist_ok=True)
     Path(a.out).write_text(json.dumps(out, indent=2))

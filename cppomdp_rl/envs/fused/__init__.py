@@ -9,6 +9,7 @@ TORCH_EXTENSIONS_DIR (default ~/.cache/torch_extensions).
 
 from __future__ import annotations
 
+import logging
 import os
 import shutil
 import sys
@@ -28,7 +29,14 @@ def load():
             # pip's ninja lives next to the interpreter, which need not be on PATH (make uses .venv/bin/python).
             if shutil.which("ninja") is None:
                 os.environ["PATH"] = str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", "")
-            from torch.utils.cpp_extension import load as build
+            # Its import warns "No CUDA runtime is found" on CPU-only machines: not needed for a CPU build.
+            log = logging.getLogger("torch.utils.cpp_extension")
+            level = log.level
+            log.setLevel(logging.ERROR)
+            try:
+                from torch.utils.cpp_extension import load as build
+            finally:
+                log.setLevel(level)
 
             _module = build(
                 name="cppomdp_fused_step",

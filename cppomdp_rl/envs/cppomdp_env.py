@@ -26,6 +26,10 @@ slot of the window carries the robot's reward, except for the colliders, who get
 
 Observations are uint8: 2.3 kB per robot observation instead of 9.2 kB in float32, which is what
 bounds both the step and the replay buffer; networks convert and normalise on the way in.
+
+`backend`: the slot below (`_step`, `_reset_tensors`) is the reference, tensor ops on any device;
+`backend="fused"` runs the same slot as C++ loops over the grids on the CPU (`fused/step.cpp`,
+bit-identical, tests/test_env_fused.py); "auto" (the default) takes the fused step on the CPU.
 Rows stepped after they are done stay frozen (no reward, no counters) until reset.
 """
 
@@ -217,7 +221,8 @@ class CPPOMDPEnv(EnvBase):
             aoi[r, cells] = 0
 
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
-        # State is replaced, never written in place: earlier outputs may still alias it.
+        # What an earlier output may alias (observation buffer, k, counters, flags) is replaced, never
+        # written in place; robot, vessel, map and task state are not aliased by any output.
         B, N, dev = self.B, self.cfg.N, self.device
         mask = None if tensordict is None else tensordict.get("_reset", None)
         mask = torch.ones(B, dtype=torch.bool, device=dev) if mask is None else mask.reshape(B).to(dev)
@@ -267,7 +272,7 @@ class CPPOMDPEnv(EnvBase):
             self.grid.fov_cells, N, cfg.K_p, a["task"], a["T"], a["channel"], cfg.blocks_per_side, cfg.aoi_max,
             cfg.targets_left_in_obs, cfg.robot_cell_stays_free)
         self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new[:7]
-        self.obs, self._fused_flags = obs, new[7:]
+        self.obs, self._fused_flags = obs, new[7:]  # [B] done and "slot k is a communication slot", for _wrap
 
     def _fused_args(self) -> dict:
         """The task state and codes the C++ loops take (empty tensors for what the task lacks)."""

@@ -94,3 +94,12 @@ def test_train_config_rejects_an_unknown_backend():
 
     with pytest.raises(ValueError, match="env_backend='gpu'"):
         validate(TrainConfig(env_backend="gpu"))
+
+
+@pytest.mark.parametrize("group,value,match", [("robot", 4, "robot action = 4"), ("sensors", 9, "sensor action = 9")])
+def test_an_action_out_of_range_is_an_error_not_a_wild_read(group, value, match):
+    env = CPPOMDPEnv(num_envs=3, task="debris", channel="centralized", backend="fused")
+    td = env.reset().update(env.full_action_spec.zero())
+    td[group, "action"][1] = value
+    with pytest.raises(RuntimeError, match=match):
+        env.step(td)

@@ -11,7 +11,8 @@
 // The slot is cut in two where the random numbers are drawn: `fused_move` (the move, χ, the
 // visits, the rewards, and which grids drift) and, after Python has drawn the drift uniforms for
 // the drifting grids from the env's generator exactly as the tensor step does, `fused_observe`
-// (drift, true map, channel, belief/AoI, observations, counters).
+// (drift, true map, channel, belief/AoI, observations, counters). `fused_reset` is the partial
+// reset, with its start draws made in Python the same way.
 #include <torch/extension.h>
 #include <ATen/Parallel.h>
 
@@ -27,6 +28,13 @@ constexpr int64_t MOVES[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
 enum Task : int64_t { DEBRIS = 0, MULING = 1 };
 enum Channel : int64_t { CENTRALIZED = 0, DISTRIBUTED = 1, ORACLE = 2 };
 constexpr int64_t GRAIN = 64;  // grids per task of the thread pool
+
+// Actions index tables here: one out of range would read out of bounds, so it is an error (as the
+// tensor step's IndexError), checked before the loops.
+void check_actions(const int64_t* a, int64_t n, int64_t hi, const char* what) {
+  for (int64_t i = 0; i < n; ++i)
+    TORCH_CHECK(a[i] >= 0 && a[i] < hi, what, " = ", a[i], " is out of range: must be in [0, ", hi, ")");
+}
 
 // The raw data of a state tensor, which the loops index as a dense row-major array.
 template <typename T>
@@ -166,6 +174,7 @@ void fused_move(const at::Tensor& action, at::Tensor& pos, const at::Tensor& ves
   bool *live_p = ptr<bool>(live_out), *comm_p = ptr<bool>(comm_out);
   bool *succ_p = ptr<bool>(success_out), *drift_p = ptr<bool>(drift_out);
   int64_t* k_new = ptr<int64_t>(k_out);
+  check_actions(act, B, 4, "robot action");
 
   at::parallel_for(0, B, GRAIN, [&](int64_t lo, int64_t hi) {
     for (int64_t b = lo; b < hi; ++b) {
@@ -258,6 +267,7 @@ void fused_observe(const at::Tensor& drift, const at::Tensor& u, const at::Tenso
   int64_t *deliv_o = ptr<int64_t>(ep_deliv_out), *blk_o = ptr<int64_t>(block_out);
   bool *done_o = ptr<bool>(done_out), *comm_o = ptr<bool>(comm_next);
 
+  if (channel == CENTRALIZED) check_actions(sa, B * G, block_cells.size(0), "sensor action");
   // Row of `u` for each drifting grid: torch drew them for drift.nonzero() in row order.
   std::vector<int64_t> u_row(B, -1);
   for (int64_t b = 0, r = 0; b < B; ++b)

@@ -3,8 +3,8 @@
 `CPPOMDPEnv(backend="fused")` runs each slot as two C++ loops over the grids instead of ~150
 tensor ops (README, "Environment throughput"); `backend="torch"` is the tensor step, which runs
 on any device; `backend="auto"` (the default) takes the fused step on the CPU when it builds.
-The first build takes ~30 s (a C++ compiler and ninja are needed) and is cached by torch in
-TORCH_EXTENSIONS_DIR (default ~/.cache/torch_extensions).
+The first build takes ~45 s on a 2-core CPU (a C++ compiler and ninja are needed) and is cached
+by torch in TORCH_EXTENSIONS_DIR (default ~/.cache/torch_extensions).
 """
 
 from __future__ import annotations
@@ -80,5 +80,5 @@ def resolve(backend: str, device, supported: bool = True) -> str:
             load()
             return "fused"
         except RuntimeError as e:
-            warnings.warn(f"{e}; using the tensor step (backend='torch')", stacklevel=3)
+            warnings.warn(f"{e}; using the tensor step (backend='torch')", stacklevel=4)  # the caller of CPPOMDPEnv(...)
     return "torch"

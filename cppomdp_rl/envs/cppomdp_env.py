@@ -70,6 +70,7 @@ class CPPOMDPEnv(EnvBase):
         backend = fused.resolve(backend, device, builtin)
         super().__init__(batch_size=torch.Size([num_envs]), device=torch.device(device))
         self.cfg, self.B, self.backend = cfg, num_envs, backend
+        self._kernels = fused.load() if backend == "fused" else None
         dev = self.device
         self.grid = Grid(cfg.N, cfg.blocks_per_side, cfg.v_l, dev)
         self.scenario = SCENARIOS[cfg.task](cfg, self.grid, num_envs)
@@ -107,7 +108,6 @@ class CPPOMDPEnv(EnvBase):
         # Placeholders for the fused step's arguments a task does not have.
         self._none_long, self._none_u8 = z(0), z(0, dtype=torch.uint8)
         self._none_bool, self._none_f32 = z(0, dtype=torch.bool), z(0, dtype=torch.float32)
-        self._block_cells = self.grid.block_cells.contiguous()  # a strided view of a nonzero() result
 
     @property
     def belief(self) -> torch.Tensor:
@@ -233,7 +233,7 @@ class CPPOMDPEnv(EnvBase):
             self._reset_tensors(mask, rows)
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[rows]), minlength=N * N)
-        return self._wrap(None, None, *self._fused_flags) if self.backend == "fused" else self._observe()
+        return self._wrap() if self.backend == "fused" else self._observe()
 
     def _reset_tensors(self, mask: torch.Tensor, rows: torch.Tensor):
         B, N, dev = self.B, self.cfg.N, self.device
@@ -262,17 +262,17 @@ class CPPOMDPEnv(EnvBase):
         vessel_x = torch.randint(N, (n,), generator=self.rng, device=dev)
         draws = torch.randint(N, (n, *sc.moving_shape), generator=self.rng, device=dev)  # as Scenario.reset
         new = [torch.empty_like(t) for t in (self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx,
-                                             self.ep_coll, self.ep_deliv, self.terminated, self.terminated)]
+                                             self.ep_coll, self.ep_deliv)]
         obs = torch.empty_like(self.obs)
         a = self._fused_args()
-        fused.load().fused_reset(
+        self._kernels.fused_reset(
             mask.contiguous(), start_x, vessel_x, draws, self.pos, self.vessel, a["openings"], a["walls"],
             a["wall_of_row"], a["targets"], a["active"], self.k, self.terminated, self.truncated, self.ep_return,
             self.ep_tx, self.ep_coll, self.ep_deliv, *new, self.window_collided, self.map, self.obs, obs,
-            self.grid.fov_cells, N, cfg.K_p, a["task"], a["T"], a["channel"], cfg.blocks_per_side, cfg.aoi_max,
+            self.grid.fov_cells, N, a["task"], a["T"], a["channel"], cfg.blocks_per_side, cfg.aoi_max,
             cfg.targets_left_in_obs, cfg.robot_cell_stays_free)
-        self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new[:7]
-        self.obs, self._fused_flags = obs, new[7:]  # [B] done and "slot k is a communication slot", for _wrap
+        self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new
+        self.obs = obs
 
     def _fused_args(self) -> dict:
         """The task state and codes the C++ loops take (empty tensors for what the task lacks)."""
@@ -349,14 +349,14 @@ class CPPOMDPEnv(EnvBase):
         """The same slot as `_step`, as two C++ loops over the grids (envs/fused/step.cpp), with the
         drift's random numbers drawn here between them, as `_step` draws them."""
         cfg, B, G, dev = self.cfg, self.B, self.G, self.device
-        kernels, a = fused.load(), self._fused_args()
+        kernels, a = self._kernels, self._fused_args()
         action = tensordict.get(("robot", "action")).reshape(B).long().contiguous()
         sensor_action = tensordict.get(("sensors", "action")).reshape(B, G).long().contiguous()
         reward, k = torch.empty(B, device=dev), torch.empty_like(self.k)
         live, comm, success, drift = (torch.empty(B, dtype=torch.bool, device=dev) for _ in range(4))
         kernels.fused_move(action, self.pos, self.vessel, self.k, self.terminated, self.truncated, self.map,
                            a["wall_of_row"], a["openings"], a["targets"], a["active"], reward, live, comm, success,
-                           k, drift, cfg.N, cfg.K, cfg.K_p, a["task"], a["T"], cfg.retreat_penalty,
+                           k, drift, cfg.N, cfg.K_p, a["task"], a["T"], cfg.retreat_penalty,
                            cfg.sigma_schedule == "progress", cfg.rho, cfg.sigma)
         # The drift uniforms for the drifting grids, as Scenario.drift -> DriftSampler draws them.
         n = int(drift.sum())
@@ -364,21 +364,21 @@ class CPPOMDPEnv(EnvBase):
         u = torch.rand(shape, generator=self.rng, device=dev) if n else self._none_f32
         # Outputs may alias the state: new tensors, never writes into returned ones.
         new = [torch.empty_like(t) for t in (self.terminated, self.truncated, self.ep_return, self.ep_tx,
-                                             self.ep_coll, self.ep_deliv, self.terminated, self.terminated)]
+                                             self.ep_coll, self.ep_deliv)]
         obs, block, sensor_reward = torch.empty_like(self.obs), torch.empty_like(self.k), torch.empty(B, G, device=dev)
         kernels.fused_observe(drift, u, self.scenario.drifter.cdf, self.pos, self.vessel, a["openings"], a["walls"],
                               a["wall_of_row"], a["targets"], a["active"], self.map, sensor_action, live, comm,
-                              success, reward, k, self.obs, obs, self.grid.fov_cells, self._block_cells,
+                              success, reward, k, self.obs, obs, self.grid.fov_cells, self.grid.block_cells,
                               self.window_collided, sensor_reward, self.terminated, self.truncated, self.ep_return,
-                              self.ep_tx, self.ep_coll, self.ep_deliv, *new[:6], block, *new[6:], cfg.N, cfg.K, cfg.K_p,
+                              self.ep_tx, self.ep_coll, self.ep_deliv, *new, block, cfg.N, cfg.K,
                               a["task"], a["T"], a["channel"], cfg.blocks_per_side, cfg.aoi_max,
                               cfg.targets_left_in_obs, cfg.robot_cell_stays_free, cfg.eta)
-        self.k, self.obs, self._fused_flags = k, obs, new[6:]
-        self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new[:6]
+        self.k, self.obs = k, obs
+        self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[live]), minlength=cfg.N**2)
             self.heat_blocks += torch.bincount(block[block >= 0], minlength=cfg.C)
-        return self._wrap(reward[:, None], sensor_reward[..., None], *self._fused_flags)
+        return self._wrap(reward[:, None], sensor_reward[..., None])
 
     # ------------------------------------------------------------------ outputs
     def _observe(self, robot_reward=None, sensor_reward=None) -> TensorDict:
@@ -400,14 +400,12 @@ class CPPOMDPEnv(EnvBase):
         sensors[:, :, 4] = self.channel.views(self.map)
         return self._wrap(robot_reward, sensor_reward)
 
-    def _wrap(self, robot_reward=None, sensor_reward=None, done=None, comm=None) -> TensorDict:
+    def _wrap(self, robot_reward=None, sensor_reward=None) -> TensorDict:
         """The outputs of both groups, as views of the completed buffer `self.obs`, with the done
-        flags and (after a step) the rewards; `done` and `comm` [B] (this slot is a communication
-        slot) are computed here unless given (the fused step writes them)."""
+        flags and (after a step) the rewards."""
         B, G, N = self.B, self.G, self.cfg.N
         sensors, n_step = self.obs, self.k.unsqueeze(1)
-        done = self.terminated | self.truncated if done is None else done
-        comm = self.k % self.cfg.K_p == 0 if comm is None else comm
+        done, comm = self.done, self.k % self.cfg.K_p == 0
         robot = {"observation": sensors[:, 0, :4].view(B, 4, N, N)}
         sensor = {
             "observation": sensors.view(B, G, 5, N, N),

@@ -35,7 +35,7 @@ class Grid:
         block_of_cell = (ys // b) * blocks_per_side + (xs // b)  # [N, N], row-major from bottom-left
         C = blocks_per_side**2
         self.blocks = block_of_cell[None] == torch.arange(C, device=device)[:, None, None]  # [C, N, N]
-        self.block_cells = self.blocks.flatten(1).nonzero()[:, 1].view(C, b * b)  # [C, b*b] cell ids
+        self.block_cells = self.blocks.flatten(1).nonzero()[:, 1].contiguous().view(C, b * b)  # [C, b*b] cell ids
         centres = torch.stack(
             [(torch.arange(C, device=device) % blocks_per_side) * b + (b - 1) / 2,
              (torch.arange(C, device=device) // blocks_per_side) * b + (b - 1) / 2], -1

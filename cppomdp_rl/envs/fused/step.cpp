@@ -36,6 +36,15 @@ void check_actions(const int64_t* a, int64_t n, int64_t hi, const char* what) {
     TORCH_CHECK(a[i] >= 0 && a[i] < hi, what, " = ", a[i], " is out of range: must be in [0, ", hi, ")");
 }
 
+// For each grid where `mask` holds, its rank among those grids (-1 elsewhere): the row of the
+// random draws Python made for mask.nonzero(), which lists them in row order.
+std::vector<int64_t> rank_of(const bool* mask, int64_t B) {
+  std::vector<int64_t> rank(B, -1);
+  for (int64_t b = 0, r = 0; b < B; ++b)
+    if (mask[b]) rank[b] = r++;
+  return rank;
+}
+
 // The raw data of a state tensor, which the loops index as a dense row-major array.
 template <typename T>
 T* ptr(const at::Tensor& t) {
@@ -44,7 +53,7 @@ T* ptr(const at::Tensor& t) {
 }
 
 struct Geometry {
-  int64_t N, K, K_p, task, T;
+  int64_t N, task, T;
   int64_t cell(int64_t x, int64_t y) const { return y * N + x; }
 };
 
@@ -153,10 +162,10 @@ void fused_move(const at::Tensor& action, at::Tensor& pos, const at::Tensor& ves
                 const at::Tensor& terminated, const at::Tensor& truncated, const at::Tensor& map,
                 const at::Tensor& wall_of_row, const at::Tensor& openings, const at::Tensor& targets,
                 at::Tensor& active, at::Tensor& reward, at::Tensor& live_out, at::Tensor& comm_out,
-                at::Tensor& success_out, at::Tensor& k_out, at::Tensor& drift_out, int64_t N, int64_t K,
-                int64_t K_p, int64_t task, int64_t T, bool retreat_penalty, bool sigma_progress, double rho_d,
+                at::Tensor& success_out, at::Tensor& k_out, at::Tensor& drift_out, int64_t N, int64_t K_p,
+                int64_t task, int64_t T, bool retreat_penalty, bool sigma_progress, double rho_d,
                 double sigma_d) {
-  const Geometry g{N, K, K_p, task, T};
+  const Geometry g{N, task, T};
   const int64_t B = pos.size(0), N2 = N * N;
   const float rho = static_cast<float>(rho_d), sigma = static_cast<float>(sigma_d);
   const int64_t* act = ptr<int64_t>(action);
@@ -230,8 +239,7 @@ void fused_observe(const at::Tensor& drift, const at::Tensor& u, const at::Tenso
                    const at::Tensor& ep_return, const at::Tensor& ep_tx, const at::Tensor& ep_coll,
                    const at::Tensor& ep_deliv, at::Tensor& terminated_out, at::Tensor& truncated_out,
                    at::Tensor& ep_return_out, at::Tensor& ep_tx_out, at::Tensor& ep_coll_out,
-                   at::Tensor& ep_deliv_out, at::Tensor& block_out, at::Tensor& done_out, at::Tensor& comm_next,
-                   int64_t N, int64_t K, int64_t K_p, int64_t task,
+                   at::Tensor& ep_deliv_out, at::Tensor& block_out, int64_t N, int64_t K, int64_t task,
                    int64_t T, int64_t channel, int64_t blocks_per_side, int64_t cap, bool targets_left_in_obs,
                    bool robot_cell_stays_free, double eta_d) {
   const int64_t B = pos_t.size(0), N2 = N * N, G = obs.size(1), F = fov_cells.size(1);
@@ -265,13 +273,9 @@ void fused_observe(const at::Tensor& drift, const at::Tensor& u, const at::Tenso
   float* ret_o = ptr<float>(ep_return_out);
   int64_t *tx_o = ptr<int64_t>(ep_tx_out), *coll_o = ptr<int64_t>(ep_coll_out);
   int64_t *deliv_o = ptr<int64_t>(ep_deliv_out), *blk_o = ptr<int64_t>(block_out);
-  bool *done_o = ptr<bool>(done_out), *comm_o = ptr<bool>(comm_next);
 
   if (channel == CENTRALIZED) check_actions(sa, B * G, block_cells.size(0), "sensor action");
-  // Row of `u` for each drifting grid: torch drew them for drift.nonzero() in row order.
-  std::vector<int64_t> u_row(B, -1);
-  for (int64_t b = 0, r = 0; b < B; ++b)
-    if (dr[b]) u_row[b] = r++;
+  const std::vector<int64_t> u_row = rank_of(dr, B);
   const int64_t per_row = task == DEBRIS ? 3 : 2 * T;
   // DriftSampler: searchsorted(cdf[prev], u, right=True), clamped to N-1.
   auto sample = [&](int64_t prev_z, float x) {
@@ -373,8 +377,6 @@ void fused_observe(const at::Tensor& drift, const at::Tensor& u, const at::Tenso
       blk_o[b] = block;
       term_o[b] = term[b] || success;
       trunc_o[b] = trunc[b] || (live && !success && kn[b] >= K);
-      done_o[b] = term_o[b] || trunc_o[b];
-      comm_o[b] = kn[b] % K_p == 0;
     }
   });
 }
@@ -391,9 +393,8 @@ void fused_reset(const at::Tensor& reset, const at::Tensor& start_x, const at::T
                  const at::Tensor& ep_return, const at::Tensor& ep_tx, const at::Tensor& ep_coll,
                  const at::Tensor& ep_deliv, at::Tensor& k_out, at::Tensor& terminated_out, at::Tensor& truncated_out,
                  at::Tensor& ep_return_out, at::Tensor& ep_tx_out, at::Tensor& ep_coll_out, at::Tensor& ep_deliv_out,
-                 at::Tensor& done_out, at::Tensor& comm_next, at::Tensor& window_collided, at::Tensor& map,
-                 const at::Tensor& obs_prev, at::Tensor& obs, const at::Tensor& fov_cells, int64_t N, int64_t K_p,
-                 int64_t task, int64_t T, int64_t channel,
+                 at::Tensor& window_collided, at::Tensor& map, const at::Tensor& obs_prev, at::Tensor& obs,
+                 const at::Tensor& fov_cells, int64_t N, int64_t task, int64_t T, int64_t channel,
                  int64_t blocks_per_side, int64_t cap, bool targets_left_in_obs, bool robot_cell_stays_free) {
   const int64_t B = pos_t.size(0), N2 = N * N, G = obs.size(1), F = fov_cells.size(1), row = G * 5 * N2;
   const bool* rs = ptr<bool>(reset);
@@ -413,16 +414,13 @@ void fused_reset(const at::Tensor& reset, const at::Tensor& start_x, const at::T
   bool *term_o = ptr<bool>(terminated_out), *trunc_o = ptr<bool>(truncated_out);
   float* ret_o = ptr<float>(ep_return_out);
   int64_t *tx_o = ptr<int64_t>(ep_tx_out), *coll_o = ptr<int64_t>(ep_coll_out), *deliv_o = ptr<int64_t>(ep_deliv_out);
-  bool *done_o = ptr<bool>(done_out), *comm_o = ptr<bool>(comm_next);
   bool* wc = ptr<bool>(window_collided);
   uint8_t* m = ptr<uint8_t>(map);
   const uint8_t* prev = ptr<uint8_t>(obs_prev);
   uint8_t* o = ptr<uint8_t>(obs);
   const int64_t* fov = ptr<int64_t>(fov_cells);
   const int64_t per_row = task == DEBRIS ? 3 : 2 * T;
-  std::vector<int64_t> draw_row(B, -1);  // torch drew them for mask.nonzero(), in row order
-  for (int64_t b = 0, r = 0; b < B; ++b)
-    if (rs[b]) draw_row[b] = r++;
+  const std::vector<int64_t> draw_row = rank_of(rs, B);
 
   at::parallel_for(0, B, GRAIN, [&](int64_t lo, int64_t hi) {
     for (int64_t b = lo; b < hi; ++b) {
@@ -430,13 +428,11 @@ void fused_reset(const at::Tensor& reset, const at::Tensor& start_x, const at::T
       if (!rs[b]) {
         k_o[b] = kk[b], term_o[b] = term[b], trunc_o[b] = trunc[b], ret_o[b] = ret[b];
         tx_o[b] = tx[b], coll_o[b] = coll[b], deliv_o[b] = deliv[b];
-        done_o[b] = term[b] || trunc[b], comm_o[b] = kk[b] % K_p == 0;
         std::memcpy(ob, prev + b * row, row);
         continue;
       }
       const int64_t r = draw_row[b];
       k_o[b] = 0, term_o[b] = false, trunc_o[b] = false, ret_o[b] = 0.0f, tx_o[b] = 0, coll_o[b] = 0, deliv_o[b] = 0;
-      done_o[b] = false, comm_o[b] = true;
       for (int64_t s = 0; s < G; ++s) wc[G * b + s] = false;
       const int64_t px = sx[r], py = 0;
       p[2 * b] = px, p[2 * b + 1] = py;

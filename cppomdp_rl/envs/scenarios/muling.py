@@ -20,7 +20,7 @@ class Muling(Scenario):
 
     def reset(self, rows, robot, generator):
         n, T = rows.numel(), self.cfg.n_targets
-        self.targets[rows] = torch.randint(self.cfg.N, (n, T, 2), generator=generator, device=self.device)
+        self.targets[rows] = torch.randint(self.cfg.N, (n, *self.moving_shape), generator=generator, device=self.device)
         self.active[rows] = True
 
     def drift(self, mask, generator):

@@ -50,6 +50,17 @@ from .scenarios.base import same_cell
 class CPPOMDPEnv(EnvBase):
     batch_locked = True
 
+    # The state tensors a slot replaces (plain tensors, never parameters, buffers or modules). Setting
+    # them bypasses nn.Module.__setattr__'s registry lookups: ~13 sets a slot, ~50 us at B = 4096.
+    _SLOT_STATE = frozenset({"pos", "vessel", "k", "map", "obs", "terminated", "truncated", "window_collided",
+                             "ep_return", "ep_tx", "ep_coll", "ep_deliv"})
+
+    def __setattr__(self, name, value):
+        if name in CPPOMDPEnv._SLOT_STATE:
+            self.__dict__[name] = value
+        else:
+            super().__setattr__(name, value)
+
     def __init__(
         self,
         config: EnvConfig | None = None,
@@ -107,7 +118,7 @@ class CPPOMDPEnv(EnvBase):
         self._batch_B, self._batch_BG = torch.Size([B]), torch.Size([B, G])
         # Placeholders for the fused step's arguments a task does not have.
         self._none_long, self._none_u8 = z(0), z(0, dtype=torch.uint8)
-        self._none_bool, self._none_f32 = z(0, dtype=torch.bool), z(0, dtype=torch.float32)
+        self._none_bool = z(0, dtype=torch.bool)
 
     @property
     def belief(self) -> torch.Tensor:
@@ -226,13 +237,12 @@ class CPPOMDPEnv(EnvBase):
         B, N, dev = self.B, self.cfg.N, self.device
         mask = None if tensordict is None else tensordict.get("_reset", None)
         mask = torch.ones(B, dtype=torch.bool, device=dev) if mask is None else mask.reshape(B).to(dev)
-        rows = mask.nonzero().squeeze(-1)
         if self.backend == "fused":
-            self._reset_fused(mask, rows.numel())
+            self._reset_fused(mask)
         else:
-            self._reset_tensors(mask, rows)
+            self._reset_tensors(mask, mask.nonzero().squeeze(-1))
         if self.record_heatmaps:
-            self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[rows]), minlength=N * N)
+            self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[mask]), minlength=N * N)
         return self._wrap() if self.backend == "fused" else self._observe()
 
     def _reset_tensors(self, mask: torch.Tensor, rows: torch.Tensor):
@@ -255,24 +265,16 @@ class CPPOMDPEnv(EnvBase):
         self._sense_and_receive(obs, None if oracle else self.pos.new_empty(B, 0), rows=rows)
         self.obs = obs
 
-    def _reset_fused(self, mask: torch.Tensor, n: int):
+    def _reset_fused(self, mask: torch.Tensor):
         """`_reset_tensors` in one C++ loop, with the same random draws in the same order."""
-        cfg, sc, N, dev = self.cfg, self.scenario, self.cfg.N, self.device
-        start_x = torch.randint(N, (n,), generator=self.rng, device=dev)
-        vessel_x = torch.randint(N, (n,), generator=self.rng, device=dev)
-        draws = torch.randint(N, (n, *sc.moving_shape), generator=self.rng, device=dev)  # as Scenario.reset
-        new = [torch.empty_like(t) for t in (self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx,
-                                             self.ep_coll, self.ep_deliv)]
-        obs = torch.empty_like(self.obs)
-        a = self._fused_args()
-        self._kernels.fused_reset(
-            mask.contiguous(), start_x, vessel_x, draws, self.pos, self.vessel, a["openings"], a["walls"],
-            a["wall_of_row"], a["targets"], a["active"], self.k, self.terminated, self.truncated, self.ep_return,
-            self.ep_tx, self.ep_coll, self.ep_deliv, *new, self.window_collided, self.map, self.obs, obs,
-            self.grid.fov_cells, N, a["task"], a["T"], a["channel"], cfg.blocks_per_side, cfg.aoi_max,
-            cfg.targets_left_in_obs, cfg.robot_cell_stays_free)
-        self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new
-        self.obs = obs
+        cfg, a = self.cfg, self._fused_args()
+        (self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv,
+         self.obs) = self._kernels.fused_reset(
+            mask.contiguous(), self.rng, self.pos, self.vessel, self.k, self.terminated, self.truncated,
+            self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv, self.window_collided, self.map, self.obs,
+            a["wall_of_row"], a["openings"], a["walls"], a["targets"], a["active"], self.grid.fov_cells, cfg.N,
+            a["task"], a["T"], a["channel"], cfg.blocks_per_side, cfg.aoi_max, cfg.targets_left_in_obs,
+            cfg.robot_cell_stays_free)
 
     def _fused_args(self) -> dict:
         """The task state and codes the C++ loops take (empty tensors for what the task lacks)."""
@@ -346,39 +348,23 @@ class CPPOMDPEnv(EnvBase):
         return self._observe(reward[:, None], sensor_reward[..., None])
 
     def _step_fused(self, tensordict: TensorDictBase) -> TensorDictBase:
-        """The same slot as `_step`, as two C++ loops over the grids (envs/fused/step.cpp), with the
-        drift's random numbers drawn here between them, as `_step` draws them."""
-        cfg, B, G, dev = self.cfg, self.B, self.G, self.device
-        kernels, a = self._kernels, self._fused_args()
+        """The same slot as `_step`, as one C++ call (envs/fused/step.cpp) that draws the drift's
+        random numbers from `self.rng` as `_step` draws them."""
+        cfg, B, a = self.cfg, self.B, self._fused_args()
         action = tensordict.get(("robot", "action")).reshape(B).long().contiguous()
-        sensor_action = tensordict.get(("sensors", "action")).reshape(B, G).long().contiguous()
-        reward, k = torch.empty(B, device=dev), torch.empty_like(self.k)
-        live, comm, success, drift = (torch.empty(B, dtype=torch.bool, device=dev) for _ in range(4))
-        kernels.fused_move(action, self.pos, self.vessel, self.k, self.terminated, self.truncated, self.map,
-                           a["wall_of_row"], a["openings"], a["targets"], a["active"], reward, live, comm, success,
-                           k, drift, cfg.N, cfg.K_p, a["task"], a["T"], cfg.retreat_penalty,
-                           cfg.sigma_schedule == "progress", cfg.rho, cfg.sigma)
-        # The drift uniforms for the drifting grids, as Scenario.drift -> DriftSampler draws them.
-        n = int(drift.sum())
-        shape = (n, *self.scenario.moving_shape)
-        u = torch.rand(shape, generator=self.rng, device=dev) if n else self._none_f32
-        # Outputs may alias the state: new tensors, never writes into returned ones.
-        new = [torch.empty_like(t) for t in (self.terminated, self.truncated, self.ep_return, self.ep_tx,
-                                             self.ep_coll, self.ep_deliv)]
-        obs, block, sensor_reward = torch.empty_like(self.obs), torch.empty_like(self.k), torch.empty(B, G, device=dev)
-        kernels.fused_observe(drift, u, self.scenario.drifter.cdf, self.pos, self.vessel, a["openings"], a["walls"],
-                              a["wall_of_row"], a["targets"], a["active"], self.map, sensor_action, live, comm,
-                              success, reward, k, self.obs, obs, self.grid.fov_cells, self.grid.block_cells,
-                              self.window_collided, sensor_reward, self.terminated, self.truncated, self.ep_return,
-                              self.ep_tx, self.ep_coll, self.ep_deliv, *new, block, cfg.N, cfg.K,
-                              a["task"], a["T"], a["channel"], cfg.blocks_per_side, cfg.aoi_max,
-                              cfg.targets_left_in_obs, cfg.robot_cell_stays_free, cfg.eta)
-        self.k, self.obs = k, obs
-        self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv = new
+        sensor_action = tensordict.get(("sensors", "action")).reshape(B, self.G).long().contiguous()
+        (reward, sensor_reward, self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll,
+         self.ep_deliv, self.obs, live, block) = self._kernels.fused_step(
+            action, sensor_action, self.rng, self.scenario.drifter.cdf, self.pos, self.vessel, self.k,
+            self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll, self.ep_deliv,
+            self.window_collided, self.map, self.obs, a["wall_of_row"], a["openings"], a["walls"], a["targets"],
+            a["active"], self.grid.fov_cells, self.grid.block_cells, cfg.N, cfg.K, cfg.K_p, a["task"], a["T"],
+            a["channel"], cfg.blocks_per_side, cfg.aoi_max, cfg.targets_left_in_obs, cfg.robot_cell_stays_free,
+            cfg.retreat_penalty, cfg.sigma_schedule == "progress", cfg.rho, cfg.sigma, cfg.eta)
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[live]), minlength=cfg.N**2)
             self.heat_blocks += torch.bincount(block[block >= 0], minlength=cfg.C)
-        return self._wrap(reward[:, None], sensor_reward[..., None])
+        return self._wrap(reward, sensor_reward)
 
     # ------------------------------------------------------------------ outputs
     def _observe(self, robot_reward=None, sensor_reward=None) -> TensorDict:
@@ -432,12 +418,18 @@ class CPPOMDPEnv(EnvBase):
             "truncated": self.truncated.unsqueeze(1),
         }, bB, dev, nested=False)
 
+    def _step_proc_data(self, next_tensordict_out):
+        # TorchRL's version reshapes rewards and fills in missing done keys; `_wrap` emits every key
+        # with its spec's shape (tests/test_env_specs.py), so only the optional type checks remain.
+        if self.run_type_checks:
+            return super()._step_proc_data(next_tensordict_out)
+        return next_tensordict_out
+
     def _reset_proc_data(self, tensordict, tensordict_reset):
-        # `_reset` returns every grid's observation (the grids not reset get their current one), so
-        # the masked merge TorchRL does after a partial reset (a `where` over every entry, written
-        # into the input's tensors) is replaced by a plain update: no copy, and no write into
-        # tensors a caller may still hold.
-        self._complete_done(self.full_done_spec, tensordict_reset)
+        # `_reset` returns every grid's observation (the grids not reset get their current one) and
+        # all three done keys, so the masked merge TorchRL does after a partial reset (a `where`
+        # over every entry, written into the input's tensors) is replaced by a plain update: no
+        # copy, and no write into tensors a caller may still hold.
         self._reset_check_done(tensordict, tensordict_reset)
         if tensordict is None:
             return tensordict_reset

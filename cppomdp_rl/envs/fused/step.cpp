@@ -1,4 +1,4 @@
-// One CP-POMDP slot for B grids as two fused CPU loops over the grids (cppomdp_rl.envs.fused).
+// One CP-POMDP slot for B grids as fused CPU loops over the grids (cppomdp_rl.envs.fused).
 //
 // Why by hand: the tensor step of cppomdp_env.py is ~150 small ATen ops per slot, each a pass
 // over [B, N*N] uint8 maps with its own dispatch and allocation; at B = 4096 that is ~4 ms per
@@ -8,17 +8,22 @@
 // operation (same float32 arithmetic, same random numbers): tests/test_env_fused.py checks that
 // the two give bit-identical trajectories.
 //
-// The slot is cut in two where the random numbers are drawn: `fused_move` (the move, χ, the
-// visits, the rewards, and which grids drift) and, after Python has drawn the drift uniforms for
-// the drifting grids from the env's generator exactly as the tensor step does, `fused_observe`
-// (drift, true map, channel, belief/AoI, observations, counters). `fused_reset` is the partial
-// reset, with its start draws made in Python the same way.
+// `fused_step` is one slot in two loops, cut where the random numbers are drawn: `move_loop` (the
+// move, χ, the visits, the rewards, and which grids drift), then the drift uniforms for the
+// drifting grids, drawn from the env's generator in row order exactly as the tensor step's
+// torch.rand draws them, then `observe_loop` (drift, true map, channel, belief/AoI, observations,
+// counters). `fused_reset` is the partial reset, with its start draws made the same way
+// (torch.randint's). Both allocate and return the tensors the slot replaces: outputs may alias
+// them, so they are never written again.
 #include <torch/extension.h>
+#include <ATen/CPUGeneratorImpl.h>
 #include <ATen/Parallel.h>
+#include <ATen/core/DistributionsHelper.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <mutex>
 #include <vector>
 
 namespace {
@@ -154,11 +159,43 @@ inline void finish_observation(uint8_t* ob, const uint8_t* mb, int64_t G, int64_
   }
 }
 
+// The env's torch.Generator, drawn from as torch's CPU kernels draw (serially, under its lock):
+// torch.rand's uniform_kernel and torch.randint's random_from_to_kernel, element by element.
+struct Draws {
+  at::CPUGeneratorImpl* gen;
+  std::lock_guard<std::mutex> lock;
+  explicit Draws(const at::Generator& g)
+      : gen(at::check_generator<at::CPUGeneratorImpl>(g)), lock(gen->mutex_) {}
+  at::Tensor rand(int64_t n, int64_t per_row) {  // torch.rand((n, per_row))
+    at::Tensor out = at::empty({n, per_row}, at::kFloat);
+    float* o = out.data_ptr<float>();
+    at::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+    for (int64_t i = 0; i < n * per_row; ++i) {
+      const float v = static_cast<float>(uniform(gen));
+      o[i] = v == 1.0f ? 0.0f : v;
+    }
+    return out;
+  }
+  at::Tensor randint(int64_t high, int64_t n, int64_t per_row) {  // torch.randint(high, (n, per_row))
+    at::Tensor out = at::empty({n, per_row}, at::kLong);
+    int64_t* o = out.data_ptr<int64_t>();
+    for (int64_t i = 0; i < n * per_row; ++i) o[i] = at::uniform_int_from_to_distribution<int64_t>(high, 0)(gen);
+    return out;
+  }
+};
+
+int64_t count(const at::Tensor& mask) {
+  const bool* m = mask.data_ptr<bool>();
+  int64_t n = 0;
+  for (int64_t b = 0; b < mask.numel(); ++b) n += m[b];
+  return n;
+}
+
 }  // namespace
 
 // The move against the map of slot k, χ, the visits, the robot reward, k+1 and the drift mask.
 // Writes pos and active in place (no output aliases them); the rest into the given outputs.
-void fused_move(const at::Tensor& action, at::Tensor& pos, const at::Tensor& vessel, const at::Tensor& k,
+void move_loop(const at::Tensor& action, at::Tensor& pos, const at::Tensor& vessel, const at::Tensor& k,
                 const at::Tensor& terminated, const at::Tensor& truncated, const at::Tensor& map,
                 const at::Tensor& wall_of_row, const at::Tensor& openings, const at::Tensor& targets,
                 at::Tensor& active, at::Tensor& reward, at::Tensor& live_out, at::Tensor& comm_out,
@@ -229,7 +266,7 @@ void fused_move(const at::Tensor& action, at::Tensor& pos, const at::Tensor& ves
 
 // Drift (with the uniforms `u` drawn for the drifting grids, in row order), the true map of slot
 // k+1, the channel, the belief/AoI, both groups' observations, sensor rewards and counters.
-void fused_observe(const at::Tensor& drift, const at::Tensor& u, const at::Tensor& cdf, at::Tensor& pos_t,
+void observe_loop(const at::Tensor& drift, const at::Tensor& u, const at::Tensor& cdf, at::Tensor& pos_t,
                    const at::Tensor& vessel, at::Tensor& openings, at::Tensor& walls, const at::Tensor& wall_of_row,
                    at::Tensor& targets, at::Tensor& active, at::Tensor& map, const at::Tensor& sensor_action,
                    const at::Tensor& live_t, const at::Tensor& comm_t, const at::Tensor& success_t,
@@ -386,7 +423,7 @@ void fused_observe(const at::Tensor& drift, const at::Tensor& u, const at::Tenso
 // zeroed counters, their true map, an unknown belief with the AoI at its cap, the robot's first
 // sensing and fresh observations; every other grid keeps its state and observation (copied into
 // the new output tensors, as outputs may alias the old ones).
-void fused_reset(const at::Tensor& reset, const at::Tensor& start_x, const at::Tensor& vessel_x,
+void reset_loop(const at::Tensor& reset, const at::Tensor& start_x, const at::Tensor& vessel_x,
                  const at::Tensor& draws, at::Tensor& pos_t, at::Tensor& vessel, at::Tensor& openings,
                  at::Tensor& walls, const at::Tensor& wall_of_row, at::Tensor& targets, at::Tensor& active,
                  const at::Tensor& k, const at::Tensor& terminated, const at::Tensor& truncated,
@@ -469,8 +506,69 @@ void fused_reset(const at::Tensor& reset, const at::Tensor& start_x, const at::T
   });
 }
 
+// One slot: the move, the drift draws, then the rest. Returns the tensors the slot replaces:
+// {robot reward [B, 1], sensor reward [B, G, 1], k, terminated, truncated, ep_return, ep_tx,
+//  ep_coll, ep_deliv, obs, live, delivered block} (pos, vessel, map, window_collided and the
+// task state are written in place: no output aliases them).
+std::vector<at::Tensor> fused_step(
+    const at::Tensor& action, const at::Tensor& sensor_action, const at::Generator& generator, const at::Tensor& cdf,
+    at::Tensor& pos, const at::Tensor& vessel, const at::Tensor& k, const at::Tensor& terminated,
+    const at::Tensor& truncated, const at::Tensor& ep_return, const at::Tensor& ep_tx, const at::Tensor& ep_coll,
+    const at::Tensor& ep_deliv, at::Tensor& window_collided, at::Tensor& map, const at::Tensor& obs_prev,
+    const at::Tensor& wall_of_row, at::Tensor& openings, at::Tensor& walls, at::Tensor& targets, at::Tensor& active,
+    const at::Tensor& fov_cells, const at::Tensor& block_cells, int64_t N, int64_t K, int64_t K_p, int64_t task,
+    int64_t T, int64_t channel, int64_t blocks_per_side, int64_t cap, bool targets_left_in_obs,
+    bool robot_cell_stays_free, bool retreat_penalty, bool sigma_progress, double rho, double sigma, double eta) {
+  const int64_t B = pos.size(0), G = obs_prev.size(1);
+  const auto flags = at::TensorOptions().dtype(at::kBool);
+  at::Tensor reward = at::empty({B, 1}, at::kFloat), k_new = at::empty_like(k);
+  at::Tensor live = at::empty({B}, flags), comm = at::empty({B}, flags), success = at::empty({B}, flags);
+  at::Tensor drift = at::empty({B}, flags);
+  move_loop(action, pos, vessel, k, terminated, truncated, map, wall_of_row, openings, targets, active, reward, live,
+            comm, success, k_new, drift, N, K_p, task, T, retreat_penalty, sigma_progress, rho, sigma);
+  at::Tensor u = Draws(generator).rand(count(drift), task == DEBRIS ? 3 : 2 * T);  // as Scenario.drift
+  at::Tensor sensor_reward = at::empty({B, G, 1}, at::kFloat), obs = at::empty_like(obs_prev);
+  at::Tensor term_o = at::empty_like(terminated), trunc_o = at::empty_like(truncated);
+  at::Tensor ret_o = at::empty_like(ep_return), tx_o = at::empty_like(ep_tx), coll_o = at::empty_like(ep_coll);
+  at::Tensor deliv_o = at::empty_like(ep_deliv), block = at::empty_like(k);
+  observe_loop(drift, u, cdf, pos, vessel, openings, walls, wall_of_row, targets, active, map, sensor_action, live,
+               comm, success, reward, k_new, obs_prev, obs, fov_cells, block_cells, window_collided, sensor_reward,
+               terminated, truncated, ep_return, ep_tx, ep_coll, ep_deliv, term_o, trunc_o, ret_o, tx_o, coll_o,
+               deliv_o, block, N, K, task, T, channel, blocks_per_side, cap, targets_left_in_obs,
+               robot_cell_stays_free, eta);
+  return {reward, sensor_reward, k_new, term_o, trunc_o, ret_o, tx_o, coll_o, deliv_o, obs, live, block};
+}
+
+// The partial reset of the `reset` grids, with the start draws of CPPOMDPEnv._reset_tensors
+// (robot column, vessel column, then Scenario.reset's openings or targets, one row per reset
+// grid in row order). Returns {k, terminated, truncated, ep_return, ep_tx, ep_coll, ep_deliv, obs}.
+std::vector<at::Tensor> fused_reset(
+    const at::Tensor& reset, const at::Generator& generator, at::Tensor& pos, at::Tensor& vessel,
+    const at::Tensor& k, const at::Tensor& terminated, const at::Tensor& truncated, const at::Tensor& ep_return,
+    const at::Tensor& ep_tx, const at::Tensor& ep_coll, const at::Tensor& ep_deliv, at::Tensor& window_collided,
+    at::Tensor& map, const at::Tensor& obs_prev, const at::Tensor& wall_of_row, at::Tensor& openings,
+    at::Tensor& walls, at::Tensor& targets, at::Tensor& active, const at::Tensor& fov_cells, int64_t N, int64_t task,
+    int64_t T, int64_t channel, int64_t blocks_per_side, int64_t cap, bool targets_left_in_obs,
+    bool robot_cell_stays_free) {
+  const int64_t n = count(reset);
+  at::Tensor start_x, vessel_x, draws;
+  {
+    Draws d(generator);
+    start_x = d.randint(N, n, 1);
+    vessel_x = d.randint(N, n, 1);
+    draws = d.randint(N, n, task == DEBRIS ? 3 : 2 * T);
+  }
+  at::Tensor k_o = at::empty_like(k), term_o = at::empty_like(terminated), trunc_o = at::empty_like(truncated);
+  at::Tensor ret_o = at::empty_like(ep_return), tx_o = at::empty_like(ep_tx), coll_o = at::empty_like(ep_coll);
+  at::Tensor deliv_o = at::empty_like(ep_deliv), obs = at::empty_like(obs_prev);
+  reset_loop(reset, start_x, vessel_x, draws, pos, vessel, openings, walls, wall_of_row, targets, active, k,
+             terminated, truncated, ep_return, ep_tx, ep_coll, ep_deliv, k_o, term_o, trunc_o, ret_o, tx_o, coll_o,
+             deliv_o, window_collided, map, obs_prev, obs, fov_cells, N, task, T, channel, blocks_per_side, cap,
+             targets_left_in_obs, robot_cell_stays_free);
+  return {k_o, term_o, trunc_o, ret_o, tx_o, coll_o, deliv_o, obs};
+}
+
 PYBIND11_MODULE(TORCH_EXTENSION_NAME, mod) {
-  mod.def("fused_move", &fused_move, "CP-POMDP slot, part 1: move, χ, visits, rewards, drift mask");
-  mod.def("fused_observe", &fused_observe, "CP-POMDP slot, part 2: drift, map, channel, observations");
+  mod.def("fused_step", &fused_step, "one CP-POMDP slot: move, χ, drift, map, channel, observations, rewards");
   mod.def("fused_reset", &fused_reset, "partial reset: start state, belief and observations of the reset grids");
 }

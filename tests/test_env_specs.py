@@ -106,6 +106,21 @@ def test_root_done_keys(task, channel):
     assert (td["slot"][:, 1:][~done_t[:, :-1]] == td["next", "slot"][:, :-1][~done_t[:, :-1]]).all()
 
 
+@pytest.mark.parametrize("task,channel", [("debris", "centralized"), ("muling", "distributed")])
+def test_torchrl_checks_pass_and_change_nothing(task, channel):
+    """The env skips TorchRL's output completion and done-after-reset check (its outputs are complete
+    by construction); with run_type_checks they run, must pass, and give the same rollout."""
+    rollouts = []
+    for checks in (False, True):
+        env = make_env(task, channel, B=B, seed=6, K=10)
+        env.run_type_checks = checks
+        torch.manual_seed(0)  # the rollout's random actions
+        rollouts.append(env.rollout(25, break_when_any_done=False))
+    assert rollouts[0]["next", "truncated"].any()  # partial resets happened
+    for key in rollouts[0].keys(include_nested=True, leaves_only=True):
+        assert torch.equal(rollouts[0].get(key), rollouts[1].get(key)), key
+
+
 @pytest.mark.parametrize("task", ["debris", "muling"])
 @pytest.mark.parametrize("K", [7, 10])
 def test_truncates_at_K(task, K):

@@ -427,10 +427,12 @@ class CPPOMDPEnv(EnvBase):
 
     def _reset_proc_data(self, tensordict, tensordict_reset):
         # `_reset` returns every grid's observation (the grids not reset get their current one) and
-        # all three done keys, so the masked merge TorchRL does after a partial reset (a `where`
-        # over every entry, written into the input's tensors) is replaced by a plain update: no
-        # copy, and no write into tensors a caller may still hold.
-        self._reset_check_done(tensordict, tensordict_reset)
+        # all three done keys, false on the reset grids (tests/test_env_reset_seed.py), so the masked
+        # merge TorchRL does after a partial reset (a `where` over every entry, written into the
+        # input's tensors) is replaced by a plain update: no copy, and no write into tensors a
+        # caller may still hold. TorchRL's done-after-reset check runs with env.run_type_checks.
+        if self.run_type_checks:
+            self._reset_check_done(tensordict, tensordict_reset)
         if tensordict is None:
             return tensordict_reset
         tensordict.pop("_reset", None)

@@ -266,6 +266,7 @@ void move_loop(const at::Tensor& action, at::Tensor& pos, const at::Tensor& vess
 
 // Drift (with the uniforms `u` drawn for the drifting grids, in row order), the true map of slot
 // k+1, the channel, the belief/AoI, both groups' observations, sensor rewards and counters.
+template <int64_t NC>  // NC > 0: the grid side N known at compile time (see fused_step)
 void observe_loop(const at::Tensor& drift, const at::Tensor& u, const at::Tensor& cdf, at::Tensor& pos_t,
                    const at::Tensor& vessel, at::Tensor& openings, at::Tensor& walls, const at::Tensor& wall_of_row,
                    at::Tensor& targets, at::Tensor& active, at::Tensor& map, const at::Tensor& sensor_action,
@@ -276,9 +277,10 @@ void observe_loop(const at::Tensor& drift, const at::Tensor& u, const at::Tensor
                    const at::Tensor& ep_return, const at::Tensor& ep_tx, const at::Tensor& ep_coll,
                    const at::Tensor& ep_deliv, at::Tensor& terminated_out, at::Tensor& truncated_out,
                    at::Tensor& ep_return_out, at::Tensor& ep_tx_out, at::Tensor& ep_coll_out,
-                   at::Tensor& ep_deliv_out, at::Tensor& block_out, int64_t N, int64_t K, int64_t task,
+                   at::Tensor& ep_deliv_out, at::Tensor& block_out, int64_t N_arg, int64_t K, int64_t task,
                    int64_t T, int64_t channel, int64_t blocks_per_side, int64_t cap, bool targets_left_in_obs,
                    bool robot_cell_stays_free, double eta_d) {
+  const int64_t N = NC > 0 ? NC : N_arg;
   const int64_t B = pos_t.size(0), N2 = N * N, G = obs.size(1), F = fov_cells.size(1);
   const int64_t bb = block_cells.size(1);
   const float eta = static_cast<float>(eta_d);
@@ -531,11 +533,13 @@ std::vector<at::Tensor> fused_step(
   at::Tensor term_o = at::empty_like(terminated), trunc_o = at::empty_like(truncated);
   at::Tensor ret_o = at::empty_like(ep_return), tx_o = at::empty_like(ep_tx), coll_o = at::empty_like(ep_coll);
   at::Tensor deliv_o = at::empty_like(ep_deliv), block = at::empty_like(k);
-  observe_loop(drift, u, cdf, pos, vessel, openings, walls, wall_of_row, targets, active, map, sensor_action, live,
-               comm, success, reward, k_new, obs_prev, obs, fov_cells, block_cells, window_collided, sensor_reward,
-               terminated, truncated, ep_return, ep_tx, ep_coll, ep_deliv, term_o, trunc_o, ret_o, tx_o, coll_o,
-               deliv_o, block, N, K, task, T, channel, blocks_per_side, cap, targets_left_in_obs,
-               robot_cell_stays_free, eta);
+  // The paper's 12 x 12 grid with its side a compile-time constant: the per-grid copies and fills of
+  // N*N cells become fixed-size vector moves (~15 % of this loop); any other N runs the same code.
+  const auto observe = N == 12 ? observe_loop<12> : observe_loop<0>;
+  observe(drift, u, cdf, pos, vessel, openings, walls, wall_of_row, targets, active, map, sensor_action, live,
+          comm, success, reward, k_new, obs_prev, obs, fov_cells, block_cells, window_collided, sensor_reward,
+          terminated, truncated, ep_return, ep_tx, ep_coll, ep_deliv, term_o, trunc_o, ret_o, tx_o, coll_o, deliv_o,
+          block, N, K, task, T, channel, blocks_per_side, cap, targets_left_in_obs, robot_cell_stays_free, eta);
   return {reward, sensor_reward, k_new, term_o, trunc_o, ret_o, tx_o, coll_o, deliv_o, obs, live, block};
 }
 

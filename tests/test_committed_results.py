@@ -14,7 +14,8 @@ RESULTS = Path(__file__).resolve().parents[1] / "experiments" / "results"
 
 
 @pytest.mark.parametrize("setting", ["runs/oc_debris_s0", "runs/cjcc_debris_s0", "runs/djcc_debris_s0",
-                                     "longer_budget/cjcc_muling_s0_6k_targets_left"])
+                                     "longer_budget/cjcc_muling_s0_6k_targets_left",
+                                     "djcc_exploration/aloha_explore_eps0.2-0.01_s2"])
 def test_committed_policy_reproduces_its_figures_on_new_test_grids(setting):
     run_dir = RESULTS / setting
     committed = json.loads((run_dir / "results.json").read_text())["evaluation"]
@@ -23,3 +24,6 @@ def test_committed_policy_reproduces_its_figures_on_new_test_grids(setting):
     assert abs(fresh["success_rate"] - committed["success_rate"]) < 0.04, (fresh["success_rate"], committed["success_rate"])
     assert abs(fresh["n_step_p50"] - committed["n_step_p50"]) <= 4, (fresh["n_step_p50"], committed["n_step_p50"])
     assert abs(fresh["n_step_mean"] - committed["n_step_mean"]) < 3.0, (fresh["n_step_mean"], committed["n_step_mean"])
+    # and the channel use (DJCC: silent buoys in the reproduction, a talking one in djcc_exploration)
+    for key in ("transmissions_per_comm_slot", "collisions_per_comm_slot"):
+        assert abs(fresh[key] - committed[key]) < 0.05, (key, fresh[key], committed[key])

@@ -196,12 +196,12 @@ int64_t count(const at::Tensor& mask) {
 // The move against the map of slot k, χ, the visits, the robot reward, k+1 and the drift mask.
 // Writes pos and active in place (no output aliases them); the rest into the given outputs.
 void move_loop(const at::Tensor& action, at::Tensor& pos, const at::Tensor& vessel, const at::Tensor& k,
-                const at::Tensor& terminated, const at::Tensor& truncated, const at::Tensor& map,
-                const at::Tensor& wall_of_row, const at::Tensor& openings, const at::Tensor& targets,
-                at::Tensor& active, at::Tensor& reward, at::Tensor& live_out, at::Tensor& comm_out,
-                at::Tensor& success_out, at::Tensor& k_out, at::Tensor& drift_out, int64_t N, int64_t K_p,
-                int64_t task, int64_t T, bool retreat_penalty, bool sigma_progress, double rho_d,
-                double sigma_d) {
+               const at::Tensor& terminated, const at::Tensor& truncated, const at::Tensor& map,
+               const at::Tensor& wall_of_row, const at::Tensor& openings, const at::Tensor& targets,
+               at::Tensor& active, at::Tensor& reward, at::Tensor& live_out, at::Tensor& comm_out,
+               at::Tensor& success_out, at::Tensor& k_out, at::Tensor& drift_out, int64_t N, int64_t K_p,
+               int64_t task, int64_t T, bool retreat_penalty, bool sigma_progress, double rho_d,
+               double sigma_d) {
   const Geometry g{N, task, T};
   const int64_t B = pos.size(0), N2 = N * N;
   const float rho = static_cast<float>(rho_d), sigma = static_cast<float>(sigma_d);
@@ -268,18 +268,18 @@ void move_loop(const at::Tensor& action, at::Tensor& pos, const at::Tensor& vess
 // k+1, the channel, the belief/AoI, both groups' observations, sensor rewards and counters.
 template <int64_t NC>  // NC > 0: the grid side N known at compile time (see fused_step)
 void observe_loop(const at::Tensor& drift, const at::Tensor& u, const at::Tensor& cdf, at::Tensor& pos_t,
-                   const at::Tensor& vessel, at::Tensor& openings, at::Tensor& walls, const at::Tensor& wall_of_row,
-                   at::Tensor& targets, at::Tensor& active, at::Tensor& map, const at::Tensor& sensor_action,
-                   const at::Tensor& live_t, const at::Tensor& comm_t, const at::Tensor& success_t,
-                   const at::Tensor& reward_t, const at::Tensor& k_new, const at::Tensor& obs_prev, at::Tensor& obs,
-                   const at::Tensor& fov_cells, const at::Tensor& block_cells, at::Tensor& window_collided,
-                   at::Tensor& sensor_reward, const at::Tensor& terminated, const at::Tensor& truncated,
-                   const at::Tensor& ep_return, const at::Tensor& ep_tx, const at::Tensor& ep_coll,
-                   const at::Tensor& ep_deliv, at::Tensor& terminated_out, at::Tensor& truncated_out,
-                   at::Tensor& ep_return_out, at::Tensor& ep_tx_out, at::Tensor& ep_coll_out,
-                   at::Tensor& ep_deliv_out, at::Tensor& block_out, int64_t N_arg, int64_t K, int64_t task,
-                   int64_t T, int64_t channel, int64_t blocks_per_side, int64_t cap, bool targets_left_in_obs,
-                   bool robot_cell_stays_free, double eta_d) {
+                  const at::Tensor& vessel, at::Tensor& openings, at::Tensor& walls, const at::Tensor& wall_of_row,
+                  at::Tensor& targets, at::Tensor& active, at::Tensor& map, const at::Tensor& sensor_action,
+                  const at::Tensor& live_t, const at::Tensor& comm_t, const at::Tensor& success_t,
+                  const at::Tensor& reward_t, const at::Tensor& k_new, const at::Tensor& obs_prev, at::Tensor& obs,
+                  const at::Tensor& fov_cells, const at::Tensor& block_cells, at::Tensor& window_collided,
+                  at::Tensor& sensor_reward, const at::Tensor& terminated, const at::Tensor& truncated,
+                  const at::Tensor& ep_return, const at::Tensor& ep_tx, const at::Tensor& ep_coll,
+                  const at::Tensor& ep_deliv, at::Tensor& terminated_out, at::Tensor& truncated_out,
+                  at::Tensor& ep_return_out, at::Tensor& ep_tx_out, at::Tensor& ep_coll_out,
+                  at::Tensor& ep_deliv_out, at::Tensor& block_out, int64_t N_arg, int64_t K, int64_t task,
+                  int64_t T, int64_t channel, int64_t blocks_per_side, int64_t cap, bool targets_left_in_obs,
+                  bool robot_cell_stays_free, double eta_d) {
   const int64_t N = NC > 0 ? NC : N_arg;
   const int64_t B = pos_t.size(0), N2 = N * N, G = obs.size(1), F = fov_cells.size(1);
   const int64_t bb = block_cells.size(1);
@@ -426,15 +426,15 @@ void observe_loop(const at::Tensor& drift, const at::Tensor& u, const at::Tensor
 // sensing and fresh observations; every other grid keeps its state and observation (copied into
 // the new output tensors, as outputs may alias the old ones).
 void reset_loop(const at::Tensor& reset, const at::Tensor& start_x, const at::Tensor& vessel_x,
-                 const at::Tensor& draws, at::Tensor& pos_t, at::Tensor& vessel, at::Tensor& openings,
-                 at::Tensor& walls, const at::Tensor& wall_of_row, at::Tensor& targets, at::Tensor& active,
-                 const at::Tensor& k, const at::Tensor& terminated, const at::Tensor& truncated,
-                 const at::Tensor& ep_return, const at::Tensor& ep_tx, const at::Tensor& ep_coll,
-                 const at::Tensor& ep_deliv, at::Tensor& k_out, at::Tensor& terminated_out, at::Tensor& truncated_out,
-                 at::Tensor& ep_return_out, at::Tensor& ep_tx_out, at::Tensor& ep_coll_out, at::Tensor& ep_deliv_out,
-                 at::Tensor& window_collided, at::Tensor& map, const at::Tensor& obs_prev, at::Tensor& obs,
-                 const at::Tensor& fov_cells, int64_t N, int64_t task, int64_t T, int64_t channel,
-                 int64_t blocks_per_side, int64_t cap, bool targets_left_in_obs, bool robot_cell_stays_free) {
+                const at::Tensor& draws, at::Tensor& pos_t, at::Tensor& vessel, at::Tensor& openings,
+                at::Tensor& walls, const at::Tensor& wall_of_row, at::Tensor& targets, at::Tensor& active,
+                const at::Tensor& k, const at::Tensor& terminated, const at::Tensor& truncated,
+                const at::Tensor& ep_return, const at::Tensor& ep_tx, const at::Tensor& ep_coll,
+                const at::Tensor& ep_deliv, at::Tensor& k_out, at::Tensor& terminated_out, at::Tensor& truncated_out,
+                at::Tensor& ep_return_out, at::Tensor& ep_tx_out, at::Tensor& ep_coll_out, at::Tensor& ep_deliv_out,
+                at::Tensor& window_collided, at::Tensor& map, const at::Tensor& obs_prev, at::Tensor& obs,
+                const at::Tensor& fov_cells, int64_t N, int64_t task, int64_t T, int64_t channel,
+                int64_t blocks_per_side, int64_t cap, bool targets_left_in_obs, bool robot_cell_stays_free) {
   const int64_t B = pos_t.size(0), N2 = N * N, G = obs.size(1), F = fov_cells.size(1), row = G * 5 * N2;
   const bool* rs = ptr<bool>(reset);
   const int64_t *sx = ptr<int64_t>(start_x), *vx = ptr<int64_t>(vessel_x), *dw = ptr<int64_t>(draws);

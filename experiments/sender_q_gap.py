@@ -12,16 +12,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 import torch
 from tensordict.nn import TensorDictSequential
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from cppomdp_rl.envs import CPPOMDPEnv  # noqa: E402
-from cppomdp_rl.evaluate import load_run  # noqa: E402
+from cppomdp_rl.envs import CPPOMDPEnv
+from cppomdp_rl.evaluate import load_run
 
 OBS, ACTION, VALUE = ("sensors", "observation"), ("sensors", "action"), ("sensors", "action_value")
 

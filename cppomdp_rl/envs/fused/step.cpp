@@ -50,6 +50,10 @@ std::vector<int64_t> rank_of(const bool* mask, int64_t B) {
   return rank;
 }
 
+// What a reset draws and a drift resamples per grid: the 3 openings z_j (debris) or the (x, y) of
+// each of the T targets (muling), as Debris/Muling.reset and .drift draw them.
+inline int64_t moving_per_grid(int64_t task, int64_t T) { return task == DEBRIS ? 3 : 2 * T; }
+
 // The raw data of a state tensor, which the loops index as a dense row-major array.
 template <typename T>
 T* ptr(const at::Tensor& t) {
@@ -315,7 +319,7 @@ void observe_loop(const at::Tensor& drift, const at::Tensor& u, const at::Tensor
 
   if (channel == CENTRALIZED) check_actions(sa, B * G, block_cells.size(0), "sensor action");
   const std::vector<int64_t> u_row = rank_of(dr, B);
-  const int64_t per_row = task == DEBRIS ? 3 : 2 * T;
+  const int64_t per_row = moving_per_grid(task, T);
   // DriftSampler: searchsorted(cdf[prev], u, right=True), clamped to N-1.
   auto sample = [&](int64_t prev_z, float x) {
     const float* row = cd + prev_z * N;
@@ -458,7 +462,7 @@ void reset_loop(const at::Tensor& reset, const at::Tensor& start_x, const at::Te
   const uint8_t* prev = ptr<uint8_t>(obs_prev);
   uint8_t* o = ptr<uint8_t>(obs);
   const int64_t* fov = ptr<int64_t>(fov_cells);
-  const int64_t per_row = task == DEBRIS ? 3 : 2 * T;
+  const int64_t per_row = moving_per_grid(task, T);
   const std::vector<int64_t> draw_row = rank_of(rs, B);
 
   at::parallel_for(0, B, GRAIN, [&](int64_t lo, int64_t hi) {
@@ -528,7 +532,7 @@ std::vector<at::Tensor> fused_step(
   at::Tensor drift = at::empty({B}, flags);
   move_loop(action, pos, vessel, k, terminated, truncated, map, wall_of_row, openings, targets, active, reward, live,
             comm, success, k_new, drift, N, K_p, task, T, retreat_penalty, sigma_progress, rho, sigma);
-  at::Tensor u = Draws(generator).rand(count(drift), task == DEBRIS ? 3 : 2 * T);  // as Scenario.drift
+  at::Tensor u = Draws(generator).rand(count(drift), moving_per_grid(task, T));  // as Scenario.drift
   at::Tensor sensor_reward = at::empty({B, G, 1}, at::kFloat), obs = at::empty_like(obs_prev);
   at::Tensor term_o = at::empty_like(terminated), trunc_o = at::empty_like(truncated);
   at::Tensor ret_o = at::empty_like(ep_return), tx_o = at::empty_like(ep_tx), coll_o = at::empty_like(ep_coll);
@@ -560,7 +564,7 @@ std::vector<at::Tensor> fused_reset(
     Draws d(generator);
     start_x = d.randint(N, n, 1);
     vessel_x = d.randint(N, n, 1);
-    draws = d.randint(N, n, task == DEBRIS ? 3 : 2 * T);
+    draws = d.randint(N, n, moving_per_grid(task, T));
   }
   at::Tensor k_o = at::empty_like(k), term_o = at::empty_like(terminated), trunc_o = at::empty_like(truncated);
   at::Tensor ret_o = at::empty_like(ep_return), tx_o = at::empty_like(ep_tx), coll_o = at::empty_like(ep_coll);

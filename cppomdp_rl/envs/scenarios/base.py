@@ -17,7 +17,6 @@ from ..grid import DriftSampler, Grid
 
 class Scenario(abc.ABC):
     name: str = ""
-    moving_shape: tuple[int, ...] = ()  # per grid: what `reset` draws (randint) and `drift` resamples (rand)
 
     def __init__(self, cfg: EnvConfig, grid: Grid, batch: int):
         self.cfg, self.grid, self.B = cfg, grid, batch

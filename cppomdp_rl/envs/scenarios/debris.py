@@ -10,7 +10,6 @@ from .base import Scenario, closer
 
 class Debris(Scenario):
     name = "debris"
-    moving_shape = (3,)  # the opening z_j of each wall
 
     def __init__(self, cfg, grid, batch):
         super().__init__(cfg, grid, batch)
@@ -32,7 +31,7 @@ class Debris(Scenario):
         self.walls[rows] = (FREE + (OBSTACLE - FREE) * wall.to(torch.uint8)).flatten(1)
 
     def reset(self, rows, robot, generator):
-        self._set(rows, torch.randint(self.cfg.N, (rows.numel(), *self.moving_shape), generator=generator, device=self.device))
+        self._set(rows, torch.randint(self.cfg.N, (rows.numel(), 3), generator=generator, device=self.device))
 
     def drift(self, mask, generator):
         rows = mask.nonzero().squeeze(-1)

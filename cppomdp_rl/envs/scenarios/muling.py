@@ -14,13 +14,12 @@ class Muling(Scenario):
     def __init__(self, cfg, grid, batch):
         super().__init__(cfg, grid, batch)
         T = cfg.n_targets
-        self.moving_shape = (T, 2)  # the (x, y) of each target
         self.targets = torch.zeros(batch, T, 2, dtype=torch.long, device=self.device)  # (x, y)
         self.active = torch.zeros(batch, T, dtype=torch.bool, device=self.device)
 
     def reset(self, rows, robot, generator):
         n, T = rows.numel(), self.cfg.n_targets
-        self.targets[rows] = torch.randint(self.cfg.N, (n, *self.moving_shape), generator=generator, device=self.device)
+        self.targets[rows] = torch.randint(self.cfg.N, (n, T, 2), generator=generator, device=self.device)
         self.active[rows] = True
 
     def drift(self, mask, generator):

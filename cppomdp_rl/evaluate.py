@@ -2,10 +2,12 @@
 
     python -m cppomdp_rl.evaluate robot=oracle sender=closest env.task=debris n_test=1000
     python -m cppomdp_rl.evaluate robot=random env.channel=distributed sender=aloha
+    python -m cppomdp_rl.evaluate robot=belief sender=closest env.task=muling n_test=10000
     python -m cppomdp_rl.evaluate run_dir=outputs/cjcc_muling/<time> n_test=10000 seed=7
 
 With run_dir, the run's saved policies (checkpoints/policy.pt) act greedily with the sender of
-its last phase, on the run's own env config; `out=<file.json>` also writes the figures as JSON.
+its last phase, on the run's own env config (`robot=belief` swaps the learned robot for the belief
+planner, to see what the learned sender's deliveries are worth to it); `out=<file.json>` also writes the figures as JSON.
 """
 
 from __future__ import annotations
@@ -22,13 +24,16 @@ from omegaconf import OmegaConf
 
 from .envs import EnvConfig
 
-ROBOTS = ("random", "oracle")
+ROBOTS = ("random", "oracle", "belief")
 
 
 @dataclass
 class EvaluateConfig:
     run_dir: Optional[str] = None
-    robot: str = "oracle"  # without run_dir: "random" or "oracle" (the planner)
+    # "random", "oracle" (plans on the true map) or "belief" (plans on the robot's own view); omitted:
+    # the run's learned robot with run_dir, the oracle planner without. With run_dir, a named robot
+    # plays with the run's (learned) sender.
+    robot: Optional[str] = None
     sender: str = "closest"  # without run_dir: a heuristic sender name
     n_test: int = 1000
     num_envs: int = 500
@@ -64,16 +69,18 @@ def run(ec: EvaluateConfig) -> dict:
 
     if ec.n_test < 1 or ec.num_envs < 1:
         raise ValueError(f"n_test={ec.n_test} and num_envs={ec.num_envs} must be >= 1")
+    if ec.robot is not None and ec.robot not in ROBOTS:
+        raise ValueError(f"robot={ec.robot!r} is invalid: must be one of {ROBOTS} (or omitted with run_dir)")
     if ec.run_dir:
-        cfg, robot, sender_for = load_run(Path(ec.run_dir), ec.device)
-        env_cfg, sender, label = cfg.env, sender_for(ec.seed), f"{cfg.experiment} (learned)"
+        cfg, learned, sender_for = load_run(Path(ec.run_dir), ec.device)
+        env_cfg, sender = cfg.env, sender_for(ec.seed)
+        name = ec.robot or "learned"
+        label = f"{cfg.experiment}: {name} robot, the run's sender"
     else:
-        env_cfg = ec.env.validate()
-        if ec.robot not in ROBOTS:
-            raise ValueError(f"robot={ec.robot!r} is invalid: must be one of {ROBOTS} (or give run_dir)")
-        robot = "oracle" if ec.robot == "oracle" else RandomRobot(seed=ec.seed)
+        env_cfg, name = ec.env.validate(), ec.robot or "oracle"
         sender = make_sender(ec.sender, env_cfg, seed=ec.seed)
-        label = f"{ec.robot} robot, {ec.sender} sender, {env_cfg.task}/{env_cfg.channel}"
+        label = f"{name} robot, {ec.sender} sender, {env_cfg.task}/{env_cfg.channel}"
+    robot = {"learned": learned if ec.run_dir else None, "random": RandomRobot(seed=ec.seed)}.get(name, name)
     res = evaluate(env_cfg, robot, sender, ec.n_test, ec.num_envs, ec.seed, ec.device, ec.env_backend)
     print(f"{label}: {res['episodes']} episodes")
     print("N_step mean {n_step_mean:.2f}  p5 {n_step_p5:.0f}  p25 {n_step_p25:.0f}  median {n_step_p50:.0f}  "

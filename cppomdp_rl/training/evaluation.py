@@ -43,14 +43,18 @@ def evaluate(
     device: str = "cpu",
     backend: str = "auto",
 ) -> dict:
-    """`robot` is a policy module or "oracle" (the planner, which needs the env it plans in)."""
+    """`robot` is a policy module or a planner's name, "oracle" or "belief" (planners need the env
+    they plan in, so they are built here)."""
     num_envs = max(1, min(num_envs, n_episodes))
     quota = math.ceil(n_episodes / num_envs)
     env = CPPOMDPEnv(env_cfg, num_envs=num_envs, device=device, seed=seed, record_heatmaps=True, backend=backend)
-    if robot == "oracle":
-        from ..planners import OraclePlanner
+    if isinstance(robot, str):
+        from ..planners import BeliefPlanner, OraclePlanner
 
-        robot = OraclePlanner(env)
+        planners = {"oracle": OraclePlanner, "belief": BeliefPlanner}
+        if robot not in planners:
+            raise ValueError(f"robot={robot!r} is unknown: choose a policy module or one of {sorted(planners)}")
+        robot = planners[robot](env)
     policy = TensorDictSequential(robot, sender)
     played = torch.zeros(num_envs, dtype=torch.long, device=env.device)
     rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions")}

@@ -75,7 +75,7 @@ def run(ec: EvaluateConfig) -> dict:
         cfg, learned, sender_for = load_run(Path(ec.run_dir), ec.device)
         env_cfg, sender = cfg.env, sender_for(ec.seed)
         name = ec.robot or "learned"
-        label = f"{cfg.experiment}: {name} robot, the run's sender"
+        label = f"{cfg.experiment} (learned)" if name == "learned" else f"{cfg.experiment}: {name} robot, the run's sender"
     else:
         env_cfg, name = ec.env.validate(), ec.robot or "oracle"
         sender = make_sender(ec.sender, env_cfg, seed=ec.seed)

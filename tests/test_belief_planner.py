@@ -75,3 +75,15 @@ def test_bad_arguments_are_named():
         BeliefPlanner(env, staleness=-1)
     with pytest.raises(ValueError, match="robot='planner'"):
         evaluate(env.cfg, "planner", make_sender("closest", env.cfg), 4, 2, seed=0)
+
+
+def test_evaluate_puts_the_planner_beside_a_runs_learned_sender(smoke_run):
+    from cppomdp_rl.evaluate import EvaluateConfig, run
+
+    run_dir, _ = smoke_run("cjcc_muling")
+    learned = run(EvaluateConfig(run_dir=str(run_dir), n_test=40, num_envs=40, seed=2))
+    planner = run(EvaluateConfig(run_dir=str(run_dir), robot="belief", n_test=40, num_envs=40, seed=2))
+    assert planner["transmissions_per_comm_slot"] == learned["transmissions_per_comm_slot"] == 1.0
+    assert planner["success_rate"] > learned["success_rate"] + 0.3  # a smoke-trained robot barely moves
+    with pytest.raises(ValueError, match="robot='nope'"):
+        run(EvaluateConfig(run_dir=str(run_dir), robot="nope", n_test=4, num_envs=4))

@@ -7,7 +7,8 @@
 
 With run_dir, the run's saved policies (checkpoints/policy.pt) act greedily with the sender of
 its last phase, on the run's own env config (`robot=belief` swaps the learned robot for the belief
-planner, to see what the learned sender's deliveries are worth to it); `out=<file.json>` also writes the figures as JSON.
+planner, to see what the learned sender's deliveries are worth to it); `out=<file.json>` also
+writes the figures as JSON.
 """
 
 from __future__ import annotations
@@ -80,7 +81,12 @@ def run(ec: EvaluateConfig) -> dict:
         env_cfg, name = ec.env.validate(), ec.robot or "oracle"
         sender = make_sender(ec.sender, env_cfg, seed=ec.seed)
         label = f"{name} robot, {ec.sender} sender, {env_cfg.task}/{env_cfg.channel}"
-    robot = {"learned": learned if ec.run_dir else None, "random": RandomRobot(seed=ec.seed)}.get(name, name)
+    if name == "learned":
+        robot = learned
+    elif name == "random":
+        robot = RandomRobot(seed=ec.seed)
+    else:
+        robot = name  # a planner: evaluate() builds it on the env it plans in
     res = evaluate(env_cfg, robot, sender, ec.n_test, ec.num_envs, ec.seed, ec.device, ec.env_backend)
     print(f"{label}: {res['episodes']} episodes")
     print("N_step mean {n_step_mean:.2f}  p5 {n_step_p5:.0f}  p25 {n_step_p25:.0f}  median {n_step_p50:.0f}  "

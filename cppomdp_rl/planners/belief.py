@@ -12,10 +12,11 @@ step toward it on its belief (unknown cells are assumed passable, believed obsta
 - otherwise the vessel.
 
 With a channel's deliveries as its only news this measures what that channel's information
-buys a sensible planner, with no learning budget involved: the gap between it and the oracle
-planner is the price of partial information, and the gap between a learned robot and it is
-(at least) the price of the training budget. Written by hand because it is the experiment's
-instrument, not a learner; it is batched over grids like the oracle planner (BFS fields, no loop).
+buys a sensible planner, with no training involved: its gap to the oracle planner is a price of
+partial information, and a learned robot far behind it (partial-information muling at
+`budget=laptop`) is short of learning, not of information. It is not optimal: a learned robot
+can beat it (CJCC debris). Written by hand because it is the experiment's instrument, not a
+learner; batched over grids like the oracle planner (BFS fields, no loop).
 """
 
 from __future__ import annotations
@@ -46,7 +47,7 @@ class BeliefPlanner(TensorDictModuleBase):
         belief, aoi = obs[:, 0].flatten(1), obs[:, 1].flatten(1).float()
         here = obs[:, 2].flatten(1).argmax(-1)
         vessel = obs[:, 3].flatten(1).argmax(-1)
-        passable = (obs[:, 0] != OBSTACLE)
+        passable = obs[:, 0] != OBSTACLE
         from_here = distance_fields(passable, here).flatten(1).float()  # path lengths from the robot
         left = env.scenario.remaining() > 0  # the count only, never the targets' positions
 

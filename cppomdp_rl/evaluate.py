@@ -24,8 +24,9 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
 from .envs import EnvConfig
+from .planners import PLANNERS, RandomRobot
 
-ROBOTS = ("random", "oracle", "belief")
+ROBOTS = ("random", *PLANNERS)
 
 
 @dataclass
@@ -64,7 +65,6 @@ def load_run(run_dir: Path, device: str = "cpu"):
 
 
 def run(ec: EvaluateConfig) -> dict:
-    from .planners import RandomRobot
     from .senders import make_sender
     from .training.evaluation import evaluate
 

@@ -22,7 +22,7 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 from cppomdp_rl.envs import CPPOMDPEnv
 from cppomdp_rl.envs.grid import TARGET
 from cppomdp_rl.evaluate import load_run
-from cppomdp_rl.planners import BeliefPlanner, OraclePlanner
+from cppomdp_rl.planners import PLANNERS
 
 ACTIONS = ("+x", "-x", "+y", "-y")
 
@@ -31,7 +31,7 @@ ACTIONS = ("+x", "-x", "+y", "-y")
 def behaviour(run_dir: Path, robot: str = "learned", num_envs: int = 1000, seed: int = 5) -> dict:
     cfg, learned, sender_for = load_run(run_dir)
     env = CPPOMDPEnv(cfg.env, num_envs=num_envs, seed=seed)
-    actor = {"learned": learned, "belief": BeliefPlanner(env), "oracle": OraclePlanner(env)}[robot]
+    actor = learned if robot == "learned" else PLANNERS[robot](env)
     policy = TensorDictSequential(actor, sender_for(seed))
     B, N = num_envs, cfg.env.N
     cells = torch.zeros(B, N * N, dtype=torch.bool)
@@ -73,7 +73,7 @@ def behaviour(run_dir: Path, robot: str = "learned", num_envs: int = 1000, seed:
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("run_dir", type=Path)
-    ap.add_argument("--robot", default="learned", choices=("learned", "belief", "oracle"))
+    ap.add_argument("--robot", default="learned", choices=("learned", *PLANNERS))
     ap.add_argument("--envs", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=5)
     ap.add_argument("--out", type=Path, default=None, help="append the result as a JSON line")

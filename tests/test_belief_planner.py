@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import importlib.util
+import json
+from pathlib import Path
+
 import pytest
 import torch
 from torchrl.envs.utils import step_mdp
 
 from _helpers import make_env
 from cppomdp_rl import EnvConfig
+from cppomdp_rl.evaluate import EvaluateConfig, run
 from cppomdp_rl.planners import BeliefPlanner
 from cppomdp_rl.senders import make_sender
 from cppomdp_rl.training.evaluation import evaluate
@@ -78,8 +83,6 @@ def test_bad_arguments_are_named():
 
 
 def test_evaluate_puts_the_planner_beside_a_runs_learned_sender(smoke_run):
-    from cppomdp_rl.evaluate import EvaluateConfig, run
-
     run_dir, _ = smoke_run("cjcc_muling")
     learned = run(EvaluateConfig(run_dir=str(run_dir), n_test=40, num_envs=40, seed=2))
     planner = run(EvaluateConfig(run_dir=str(run_dir), robot="belief", n_test=40, num_envs=40, seed=2))
@@ -90,10 +93,6 @@ def test_evaluate_puts_the_planner_beside_a_runs_learned_sender(smoke_run):
 
 
 def test_the_study_script_writes_one_row_per_setting(tmp_path):
-    import importlib.util
-    import json
-    from pathlib import Path
-
     script = Path(__file__).resolve().parents[1] / "experiments" / "belief_planner.py"
     spec = importlib.util.spec_from_file_location("belief_planner_study", script)
     study = importlib.util.module_from_spec(spec)

@@ -49,12 +49,11 @@ def evaluate(
     quota = math.ceil(n_episodes / num_envs)
     env = CPPOMDPEnv(env_cfg, num_envs=num_envs, device=device, seed=seed, record_heatmaps=True, backend=backend)
     if isinstance(robot, str):
-        from ..planners import BeliefPlanner, OraclePlanner
+        from ..planners import PLANNERS
 
-        planners = {"oracle": OraclePlanner, "belief": BeliefPlanner}
-        if robot not in planners:
-            raise ValueError(f"robot={robot!r} is unknown: choose a policy module or one of {sorted(planners)}")
-        robot = planners[robot](env)
+        if robot not in PLANNERS:
+            raise ValueError(f"robot={robot!r} is unknown: choose a policy module or one of {sorted(PLANNERS)}")
+        robot = PLANNERS[robot](env)
     policy = TensorDictSequential(robot, sender)
     played = torch.zeros(num_envs, dtype=torch.long, device=env.device)
     rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions")}

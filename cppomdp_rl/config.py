@@ -17,7 +17,7 @@ from omegaconf import OmegaConf
 from .envs.config import EnvConfig
 from .envs.fused import BACKENDS
 from .learners.dqn import DQNConfig
-from .learners.networks import ROBOT_ONLY
+from .learners.networks import PRECISIONS, ROBOT_ONLY
 from .senders import SENDERS
 
 STRATEGIES = ("cjcc", "djcc", "cc", "rc", "oc")
@@ -73,6 +73,8 @@ class TrainConfig:
     # The simulator's step: "fused" (C++ loops, CPU only), "torch" (tensor ops, any device) or
     # "auto" (fused on the CPU when it builds). The same trajectories either way, bit for bit.
     env_backend: str = "auto"
+    # The Q-networks' arithmetic: "fp32", or "bf16" (autocast; parameters and optimizer stay fp32).
+    precision: str = "fp32"
 
 
 def register_configs() -> None:
@@ -114,6 +116,7 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     need(b.n_rounds >= 1, "budget.n_rounds", b.n_rounds, ">= 1")
     need(cfg.device == "cpu" or cfg.device.startswith("cuda"), "device", cfg.device, "'cpu' or 'cuda[:i]'")
     need(cfg.threads >= 0, "threads", cfg.threads, ">= 0")
+    need(cfg.precision in PRECISIONS, "precision", cfg.precision, f"one of {PRECISIONS}")
     need(cfg.env_backend in BACKENDS, "env_backend", cfg.env_backend, f"one of {BACKENDS}")
     return cfg
 

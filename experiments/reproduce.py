@@ -2,10 +2,11 @@
 
     python experiments/reproduce.py [--budget laptop] [--seeds 3] [--bench-seeds 1] [--jobs 2]
                                     [--only cjcc_muling,...] [--extra key=value ...]
+                                    [--runs-dir experiments/runs] [--out experiments/results]
 
-Runs go to experiments/runs/<setting>_s<seed>/ (skipped when their results.json exists, so an
-interrupted reproduction continues), `--jobs` at a time with one torch thread each. The summary
-goes to experiments/results/: summary.csv, summary.md (N_step mean, 5/25/50/75/95 percentiles and
+Runs go to <runs-dir>/<setting>_s<seed>/ (skipped when their results.json exists; one that holds a
+checkpoint but no results is resumed from it, so an interrupted reproduction continues), `--jobs`
+at a time with one torch thread each. The summary goes to <out>: summary.csv, summary.md (N_step mean, 5/25/50/75/95 percentiles and
 success per setting and seed, the oracle planner's row, the paper's medians beside them),
 n_step_boxplot_<task>.png, PROVENANCE.md (one entry per call: command, commit, machine, wall time,
 runs trained) and, per run,
@@ -40,26 +41,32 @@ PAPER_MEDIAN = {  # Fig. 6 as the text reports it
 COLS = ("n_step_mean", "n_step_p5", "n_step_p25", "n_step_p50", "n_step_p75", "n_step_p95", "success_rate")
 
 
-def run_dir_of(name: str, seed: int) -> Path:
-    return HERE / "runs" / f"{name}_s{seed}"
+RUNS = HERE / "runs"
 
 
-def finished(name: str, seed: int) -> bool:
-    return (run_dir_of(name, seed) / "results.json").is_file()
+def run_dir_of(name: str, seed: int, runs: Path = RUNS) -> Path:
+    return runs / f"{name}_s{seed}"
 
 
-def run_setting(name: str, seed: int, budget: str, extra: list[str], threads: int) -> Path:
-    run_dir = run_dir_of(name, seed)
-    if finished(name, seed):
+def finished(name: str, seed: int, runs: Path = RUNS) -> bool:
+    return (run_dir_of(name, seed, runs) / "results.json").is_file()
+
+
+def run_setting(name: str, seed: int, budget: str, extra: list[str], threads: int, runs: Path = RUNS) -> Path:
+    run_dir = run_dir_of(name, seed, runs)
+    if finished(name, seed, runs):
         return run_dir
-    cmd = [sys.executable, "-m", "cppomdp_rl", f"+experiment={name}", f"budget={budget}", f"seed={seed}",
-           "progress=false", f"threads={threads}", f"hydra.run.dir={run_dir}"]
-    if name.startswith("oc_"):  # the summary's oracle-planner row comes from the OC runs
-        cmd.append("budget.planner_n_test=0")
-    cmd += extra
+    if (run_dir / "checkpoints" / "last.pt").is_file():  # interrupted: continue where it stopped
+        cmd = [sys.executable, "-m", "cppomdp_rl", f"resume={run_dir}", "progress=false", f"threads={threads}"]
+    else:
+        cmd = [sys.executable, "-m", "cppomdp_rl", f"+experiment={name}", f"budget={budget}", f"seed={seed}",
+               "progress=false", f"threads={threads}", f"hydra.run.dir={run_dir}"]
+        if name.startswith("oc_"):  # the summary's oracle-planner row comes from the OC runs
+            cmd.append("budget.planner_n_test=0")
+        cmd += extra
     print("$", " ".join(cmd), flush=True)
-    run_dir.parent.mkdir(exist_ok=True)
-    with open(run_dir.parent / f"{name}_s{seed}.log", "w") as log:
+    run_dir.parent.mkdir(parents=True, exist_ok=True)
+    with open(run_dir.parent / f"{name}_s{seed}.log", "a") as log:
         subprocess.run(cmd, check=True, stdout=log, stderr=subprocess.STDOUT)
     print(f"done {name}_s{seed}", flush=True)
     return run_dir
@@ -85,6 +92,10 @@ def main(argv=None) -> int:
     ap.add_argument("--bench-seeds", type=int, default=1, help="seeds for the OC, CC and RC benchmarks")
     ap.add_argument("--only", default="", help="comma-separated settings, e.g. cjcc_muling,cc_muling")
     ap.add_argument("--extra", nargs="*", default=[], help="more Hydra overrides for every run")
+    ap.add_argument("--runs-dir", type=Path, default=RUNS,
+                    help="where the runs train (long runs: outside the work tree); default experiments/runs")
+    ap.add_argument("--out", type=Path, default=HERE / "results", help="where the summary and kept runs go")
+    ap.add_argument("--threads", type=int, default=0, help="torch threads per run (0: 1 when --jobs > 1)")
     a = ap.parse_args(argv)
     only = {s for s in a.only.split(",") if s}
     unknown = only - {f"{s}_{t}" for s in STRATEGIES for t in TASKS}
@@ -99,14 +110,15 @@ def main(argv=None) -> int:
                 for seed in range(a.seeds if st in ("cjcc", "djcc") else a.bench_seeds)]  # the summary's order
     longest_first = sorted(settings, key=lambda r: r[1] not in ("cjcc", "djcc"))
     t0 = time.time()
-    threads = 1 if a.jobs > 1 else 0
-    trained = [r for r in settings if not finished(f"{r[1]}_{r[0]}", r[2])]
+    threads = a.threads or (1 if a.jobs > 1 else 0)
+    runs = a.runs_dir.resolve()
+    trained = [r for r in settings if not finished(f"{r[1]}_{r[0]}", r[2], runs)]
     with ThreadPoolExecutor(a.jobs) as pool:
         dirs = dict(zip(longest_first, pool.map(
-            lambda r: run_setting(f"{r[1]}_{r[0]}", r[2], a.budget, a.extra, threads), longest_first)))
+            lambda r: run_setting(f"{r[1]}_{r[0]}", r[2], a.budget, a.extra, threads, runs), longest_first)))
     wall = time.time() - t0
-    out = HERE / "results"
-    out.mkdir(exist_ok=True)
+    out = a.out.resolve()
+    out.mkdir(parents=True, exist_ok=True)
     rows, series = [], {t: {} for t in TASKS}
     for task, strategy, seed in settings:
         run_dir = dirs[(task, strategy, seed)]

@@ -1,5 +1,13 @@
 # @package _global_
-# Table II: N_train^l = 100 000, N_train^g = 500 000, N_round = 2, N_test = 10 000, ζ = 1e-5.
+# Table II: N_train^l = 100 000, N_train^g = 500 000, N_round = 2, N_test = 10 000: episode counts
+# and rounds exactly. The learner settings are this project's (docs: fidelity table), chosen by
+# measurement on OC muling (README, "Reproducing the paper"):
+# - 256 grids × 16 slots per collector batch (4 096 robot slots; the fused step's sweet spot);
+# - replay ratio 1 for the robot (32 gradient steps × 128 samples per 4 096-slot batch): at
+#   Table II's own 4 steps per batch the robot makes ~10 000 gradient steps in 100 000 episodes and
+#   learns nothing;
+# - lr 1e-3, not Table II's ζ = 1e-5 (a departure: 1e-5 with ~10^4-10^5 steps does not move);
+# - width 32 and the retreat penalty, as in budget=laptop.
 budget:
   name: paper
   robot_episodes: 100000
@@ -10,7 +18,11 @@ budget:
   frames_per_env: 16
   checkpoint_every: 10000
   eval_envs: 1000
+env:
+  retreat_penalty: true
 robot:
-  lr: 1.0e-5
+  width: 32
+  updates_per_batch: 32
 sensors:
-  lr: 1.0e-5
+  width: 32
+  updates_per_batch: 8   # 4 096 decisions per batch: a decision is K_p slots of the frozen robot

@@ -21,7 +21,7 @@ from torchrl.modules import EGreedyModule, QValueModule
 from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate, ValueEstimators
 
 from ..envs.config import EnvConfig
-from .networks import ARCHITECTURES, SensorQNet, robot_qnet
+from .networks import ARCHITECTURES, PRECISIONS, SensorQNet, robot_qnet
 
 GROUPS = ("robot", "sensors")
 
@@ -110,9 +110,13 @@ class NonFiniteLoss(RuntimeError):
 class DQNLearner:
     """The learning machinery of one group; `explore` acts ε-greedily, `greedy` acts greedily."""
 
-    def __init__(self, group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.device | str = "cpu"):
+    def __init__(self, group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.device | str = "cpu",
+                 precision: str = "fp32"):
         if group not in GROUPS:
             raise ValueError(f"group={group!r} is unknown: choose one of {GROUPS}")
+        if precision not in PRECISIONS:
+            raise ValueError(f"precision={precision!r} is invalid: choose one of {PRECISIONS}")
+        self.precision = precision
         self.group, self.cfg, self.env_cfg, self.device = group, cfg, env_cfg, torch.device(device)
         if group == "robot":
             n_actions, self.shape = 4, ()
@@ -130,9 +134,11 @@ class DQNLearner:
     def _net(self) -> torch.nn.Module:
         c, e = self.cfg, self.env_cfg
         if self.group == "robot":
-            return robot_qnet(c.network, 4, e.aoi_max, N=e.N, block=e.block, width=c.width)
-        return SensorQNet(c.network, e.n_sensors, self.n_actions, e.aoi_max, share_params=c.share_params,
-                          N=e.N, block=e.block, width=c.width)
+            net = robot_qnet(c.network, 4, e.aoi_max, N=e.N, block=e.block, width=c.width)
+        else:
+            net = SensorQNet(c.network, e.n_sensors, self.n_actions, e.aoi_max, share_params=c.share_params,
+                             N=e.N, block=e.block, width=c.width)
+        return net.set_precision(self.precision)
 
     def _build(self):
         c, k = self.cfg, self.keys

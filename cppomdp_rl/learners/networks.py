@@ -76,6 +76,37 @@ class EgoCentre(nn.Module):
 
 MLP_CELLS = [256, 256]
 
+PRECISIONS = ("fp32", "bf16")
+
+
+class Precision(nn.Module):
+    """Runs the Q-network's layers under `torch.autocast` in bfloat16 and returns float32 Q-values.
+
+    A mixin for the Q-networks below, so that the precision changes no parameter name: a policy
+    trained in bf16 loads into an fp32 network and back. Parameters, gradients and Adam's state stay
+    float32 (autocast casts per op), so no loss scaling is needed. On CPUs with AMX-bf16 the
+    convolutions and matmuls run ~2x faster (docs/performance.md); the Q-values then carry bf16's
+    ~3 significant digits, which changes the greedy action on near-ties.
+    """
+
+    precision = "fp32"
+
+    def set_precision(self, precision: str) -> "Precision":
+        if precision not in PRECISIONS:
+            raise ValueError(f"precision={precision!r} is invalid: choose one of {PRECISIONS}")
+        self.precision = precision
+        return self
+
+    def __call__(self, obs: torch.Tensor) -> torch.Tensor:
+        if self.precision == "fp32":
+            return super().__call__(obs)
+        with torch.autocast(device_type=obs.device.type, dtype=torch.bfloat16):
+            return super().__call__(obs).float()
+
+
+class RobotQNet(Precision, nn.Sequential):
+    """The robot's Q-network: an nn.Sequential (same state dict) with a settable precision."""
+
 
 class GroupedMultiAgentConvNet(MultiAgentConvNet):
     """TorchRL's MultiAgentConvNet (same parameters, same state dict, same outputs) whose G
@@ -143,10 +174,10 @@ def robot_qnet(arch: str, n_actions: int, aoi_max: int, N: int = 12, block: int 
     if arch in ("mlp", "ego"):
         side = 2 * N - 1 if arch == "ego" else N
         layers = [ObsScale(channel_scales(4, aoi_max))] + ([EgoCentre(N)] if arch == "ego" else [])
-        return nn.Sequential(*layers, nn.Flatten(-3), MLP(in_features=4 * side * side, out_features=n_actions,
+        return RobotQNet(*layers, nn.Flatten(-3), MLP(in_features=4 * side * side, out_features=n_actions,
                                                           num_cells=MLP_CELLS, activation_class=nn.ReLU))
     conv, flat = _conv_kwargs(arch, 4, N, block, width)
-    net = nn.Sequential(
+    net = RobotQNet(
         ObsScale(channel_scales(4, aoi_max), channels_last=True),
         ConvNet(**conv),
         MLP(in_features=flat, out_features=n_actions, num_cells=_head_cells(arch), activation_class=nn.ReLU),
@@ -154,7 +185,7 @@ def robot_qnet(arch: str, n_actions: int, aoi_max: int, N: int = 12, block: int 
     return net.to(memory_format=torch.channels_last)  # conv weights NHWC too (loaded weights keep it)
 
 
-class SensorQNet(nn.Module):
+class SensorQNet(Precision, nn.Module):
     """[*, G, 5, N, N] uint8 → [*, G, n_actions]: one network per sensor, evaluated in one call.
 
     TorchRL's multi-agent nets vmap over the G agents' stacked parameters (share_params=False), so

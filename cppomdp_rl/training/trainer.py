@@ -65,9 +65,9 @@ class Trainer:
         self.device = torch.device(cfg.device)
         self.ckpt_dir = self.run_dir / "checkpoints"
         torch.manual_seed(cfg.seed)
-        self.learners = {"robot": DQNLearner("robot", cfg.robot, cfg.env, self.device)}
+        self.learners = {"robot": DQNLearner("robot", cfg.robot, cfg.env, self.device, cfg.precision)}
         if cfg.strategy.learn_sensors:
-            self.learners["sensors"] = DQNLearner("sensors", cfg.sensors, cfg.env, self.device)
+            self.learners["sensors"] = DQNLearner("sensors", cfg.sensors, cfg.env, self.device, cfg.precision)
         b = cfg.budget
         self.phases = schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes)
         self.phase_index, self.phase_episodes = 0, 0

@@ -14,8 +14,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import torch
@@ -29,18 +31,20 @@ from ..learners.dqn import DQNConfig, DQNLearner
 from ..senders.base import CommSlotsOnly
 
 
-def learners(env_cfg: EnvConfig, width: int, upb: dict) -> tuple[DQNLearner, DQNLearner]:
+def learners(env_cfg: EnvConfig, width: int, upb: dict, dqn: dict | None = None,
+             precision: str = "fp32") -> tuple[DQNLearner, DQNLearner]:
+    """Robot and sensor learners; `dqn` (group → DQNConfig) replaces the width / upb defaults."""
     torch.manual_seed(0)
-    return tuple(DQNLearner(g, DQNConfig(warmup=0, width=width, updates_per_batch=upb[g]), env_cfg)
-                 for g in ("robot", "sensors"))
+    dqn = dqn or {g: DQNConfig(width=width, updates_per_batch=upb[g]) for g in ("robot", "sensors")}
+    return tuple(DQNLearner(g, replace(dqn[g], warmup=0), env_cfg, precision=precision) for g in ("robot", "sensors"))
 
 
 class LoopBatches:
     """The training loop of one phase, a collector batch at a time: collect, add, update."""
 
     def __init__(self, env_cfg: EnvConfig, group: str, num_envs: int, frames_per_env: int, width: int, upb: dict,
-                 backend: str = "auto"):
-        robot, sensors = learners(env_cfg, width, upb)
+                 backend: str = "auto", dqn: dict | None = None, precision: str = "fp32", warmup_batches: int = 3):
+        robot, sensors = learners(env_cfg, width, upb, dqn, precision)
         env = CPPOMDPEnv(env_cfg, num_envs=num_envs, seed=0, backend=backend)
         if group == "robot":
             self.env, policy, self.learner = env, TensorDictSequential(robot.explore, CommSlotsOnly(sensors.greedy)), robot
@@ -49,10 +53,10 @@ class LoopBatches:
         self.group = group
         self.collector = Collector(self.env, policy, frames_per_batch=num_envs * frames_per_env, total_frames=-1,
                                    auto_register_policy_transforms=False)
-        self.it, self.frames = iter(self.collector), 0
-        for _ in range(3):  # warm-up, and enough data for a batch
+        self.it, self.frames, self.episodes = iter(self.collector), 0, 0
+        for _ in range(warmup_batches):  # warm-up, and enough data for a batch
             self()
-        self.frames, self.slots0, self.steps0 = 0, self.slots(), self.learner.grad_steps
+        self.frames, self.episodes, self.slots0, self.steps0 = 0, 0, self.slots(), self.learner.grad_steps
 
     def slots(self) -> int:
         return self.env.slots if self.group == "sensors" else 0
@@ -60,6 +64,7 @@ class LoopBatches:
     def __call__(self):
         b = next(self.it)
         self.frames += b.numel()
+        self.episodes += int(b.get(("next", "done")).sum())
         self.learner.add(b)
         self.learner.update()
 
@@ -68,13 +73,15 @@ class LoopBatches:
         slots = (self.slots() - self.slots0) if self.group == "sensors" else self.frames
         cfg = self.learner.cfg
         return {"seconds": seconds, "env_slots_per_s": slots / seconds, "decisions_per_s": self.frames / seconds,
+                "episodes_per_s": self.episodes / seconds,
                 "grad_updates_per_s": (self.learner.grad_steps - self.steps0) / seconds, "batches": batches,
                 "updates_per_batch": cfg.updates_per_batch, "batch_size": cfg.batch_size, "width": cfg.width}
 
 
-def ceiling_batch(env_cfg: EnvConfig, group: str, num_envs: int, frames_per_env: int, width: int, upb: dict):
+def ceiling_batch(env_cfg: EnvConfig, group: str, num_envs: int, frames_per_env: int, width: int, upb: dict,
+                  dqn: dict | None = None, precision: str = "fp32"):
     """One collector batch of the networks alone (acting forwards + the DQN updates), as a callable."""
-    robot, sensors = learners(env_cfg, width, upb)
+    robot, sensors = learners(env_cfg, width, upb, dqn, precision)
     dqn = robot.cfg if group == "robot" else sensors.cfg
     N, G = env_cfg.N, env_cfg.n_sensors
     rnet, snet = robot.greedy[0].module, sensors.greedy[0].module
@@ -125,6 +132,62 @@ def interleaved(loop: LoopBatches, ceiling, batches: int, every: int) -> tuple[f
     return t_loop, t_ceil / n_ceil, n_ceil
 
 
+CONF = Path(__file__).resolve().parents[2] / "conf"
+PHASE_TYPES = {  # phase type → (experiment whose config it runs, learning group)
+    "robot phase": ("cjcc", "robot"), "CJCC sensor phase": ("cjcc", "sensors"), "DJCC sensor phase": ("djcc", "sensors"),
+}
+
+
+def budget_config(budget: str, strategy: str, task: str, precision: str):
+    """The validated TrainConfig of `+experiment=<strategy>_<task> budget=<budget>`: the bench runs
+    the learners, collector shape and replay ratio a real run of that budget would."""
+    from hydra import compose, initialize_config_dir
+
+    from ..config import register_configs, to_dataclass
+
+    register_configs()
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return to_dataclass(compose("config", overrides=[f"+experiment={strategy}_{task}", f"budget={budget}",
+                                                         f"precision={precision}"]))
+
+
+def budget_rows(budget: str, task: str, batches: int, every: int, backend: str, precision: str) -> tuple[list, dict]:
+    """One row per phase type (learning on, the budget's settings), and the projected wall time of a
+    whole run of each strategy: Σ over its phases of episodes × K slots / the measured robot slots
+    per second. An episode lasts at most K slots, so this is an upper bound (a trained robot's
+    episodes are shorter); a run's own results.json records its real wall time per phase."""
+    rows, rate = [], {}
+    for name, (strategy, group) in PHASE_TYPES.items():
+        cfg = budget_config(budget, strategy, task, precision)
+        num_envs, frames_per_env = cfg.budget.collector_shape(group)
+        dqn = {"robot": cfg.robot, "sensors": cfg.sensors}
+        loop = LoopBatches(cfg.env, group, num_envs, frames_per_env, 0, {}, backend, dqn, precision, warmup_batches=2)
+        ceiling = ceiling_batch(cfg.env, group, num_envs, frames_per_env, 0, {}, dqn, precision)
+        t_loop, c, n_ceil = interleaved(loop, ceiling, batches, every)
+        r = loop.stats(t_loop, batches)
+        r.update(phase_type=name, group=group, channel=cfg.env.channel, num_envs=num_envs,
+                 frames_per_env=frames_per_env, robot_slots_per_s=r["env_slots_per_s"],
+                 network_only_s_per_batch=c, network_only_batches=n_ceil, loop_s_per_batch=t_loop / batches,
+                 fraction_of_ceiling=c / (t_loop / batches))
+        rows.append(r)
+        rate[name] = r["robot_slots_per_s"] / cfg.env.K  # episodes/s if every episode ran to K
+        print(f"{name:18s}: {r['robot_slots_per_s']:9,.0f} robot slots/s {r['episodes_per_s']:7.1f} episodes/s  "
+              f"{r['fraction_of_ceiling']:.0%} of the network-only ceiling", flush=True)
+    from ..training.rounds import schedule
+
+    projected = {}
+    for strategy in ("cjcc", "djcc", "cc", "rc", "oc"):
+        cfg = budget_config(budget, strategy, task, precision)
+        b = cfg.budget
+        sensor_type = "DJCC sensor phase" if cfg.env.channel == "distributed" else "CJCC sensor phase"
+        seconds = sum(p.episodes / rate["robot phase" if p.group == "robot" else sensor_type]
+                      for p in schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes))
+        projected[strategy] = {"minutes": seconds / 60, "episodes": b.robot_episodes * (b.n_rounds + 1)
+                               + b.sensor_episodes * b.n_rounds if cfg.strategy.learn_sensors else b.robot_episodes}
+        print(f"projected {strategy}_{task} at budget={budget}: {seconds / 60:6.1f} min (upper bound)", flush=True)
+    return rows, projected
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--task", default="muling")
@@ -140,11 +203,25 @@ def main(argv=None):
     ap.add_argument("--env-backend", default="auto", help="the simulator's step: auto, fused or torch")
     ap.add_argument("--ceiling-every", type=int, default=4, help="a network-only batch after every k-th loop batch")
     ap.add_argument("--out", default="bench_results/training.json")
+    ap.add_argument("--budget", default="", help="bench a budget's own settings (e.g. paper): one row per phase "
+                    "type and the projected wall time of each strategy; the width/upb/shape flags are then unused")
+    ap.add_argument("--precision", default="fp32", help="fp32 or bf16 (with --budget)")
     a = ap.parse_args(argv)
     env_cfg = EnvConfig(task=a.task, channel=a.channel).validate()
     fused.resolve(a.env_backend, "cpu")  # a bad name fails before any work
     if a.batches < 1 or a.ceiling_every < 1:
         raise ValueError(f"--batches={a.batches} and --ceiling-every={a.ceiling_every} must be >= 1")
+    meta = {"env_backend": a.env_backend, "torch_threads": torch.get_num_threads(),
+            "machine": platform.processor() or platform.machine(), "cpus": os.cpu_count(), "torch": torch.__version__}
+    if a.budget:
+        rows, projected = budget_rows(a.budget, a.task, a.batches, a.ceiling_every, a.env_backend, a.precision)
+        out = {"benchmark": "training", "budget": a.budget, "task": a.task, "precision": a.precision, **meta,
+               "rows": rows, "projected_run_minutes": projected,
+               "note": "untrained agents: episodes near K slots, so the projection is an upper bound"}
+        Path(a.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(a.out).write_text(json.dumps(out, indent=2))
+        print(f"wrote {a.out}")
+        return
     upb = {"robot": a.robot_upb, "sensors": a.sensor_upb}
     rows = []
     budget = BudgetConfig(num_envs=a.num_envs, frames_per_env=a.frames_per_env, sensor_num_envs=a.sensor_num_envs,

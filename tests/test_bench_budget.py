@@ -1,0 +1,27 @@
+"""`python -m cppomdp_rl.bench.training --budget <name>`: one row per phase type with the budget's
+own learner settings, and a projection of each strategy's whole run from those rows."""
+
+import json
+
+from cppomdp_rl.bench.training import budget_config, main
+from cppomdp_rl.training.rounds import schedule
+
+
+def test_budget_bench_rows_and_projection(tmp_path):
+    out = tmp_path / "bench.json"
+    main(["--budget", "smoke", "--batches", "2", "--ceiling-every", "1", "--out", str(out)])
+    r = json.loads(out.read_text())
+    rows = {row["phase_type"]: row for row in r["rows"]}
+    assert set(rows) == {"robot phase", "CJCC sensor phase", "DJCC sensor phase"}
+    assert rows["DJCC sensor phase"]["channel"] == "distributed" and rows["CJCC sensor phase"]["channel"] == "centralized"
+    smoke = budget_config("smoke", "cjcc", "muling", "fp32")
+    for row in rows.values():  # the budget's settings, not the bench's laptop defaults
+        assert row["updates_per_batch"] == 1 and row["batch_size"] == smoke.robot.batch_size
+        assert row["robot_slots_per_s"] > 0 and 0 < row["fraction_of_ceiling"]
+    K, b = smoke.env.K, smoke.budget
+    per_episode = {"robot": K / rows["robot phase"]["robot_slots_per_s"],
+                   "sensors": K / rows["CJCC sensor phase"]["robot_slots_per_s"]}
+    expected = sum(p.episodes * per_episode[p.group] for p in schedule(True, b.n_rounds, b.robot_episodes,
+                                                                        b.sensor_episodes)) / 60
+    assert abs(r["projected_run_minutes"]["cjcc"]["minutes"] - expected) < 1e-9 * max(1, expected)
+    assert r["projected_run_minutes"]["oc"]["episodes"] == b.robot_episodes

@@ -7,6 +7,9 @@
 #   Table II's own 4 steps per batch the robot makes ~10 000 gradient steps in 100 000 episodes and
 #   learns nothing;
 # - lr 1e-3, not Table II's ζ = 1e-5 (a departure: 1e-5 with ~10^4-10^5 steps does not move);
+# - ε from 0.9 to 0.1 over the first 20 % of each phase (20 000 robot episodes, as in the
+#   measured OC / CC muling probes), then 0.1: annealed over all 100 000, the robot spends half the
+#   phase near-random and its 100-slot failures make the phase ~3x longer;
 # - width 32 and the retreat penalty, as in budget=laptop.
 budget:
   name: paper
@@ -23,6 +26,8 @@ env:
 robot:
   width: 32
   updates_per_batch: 32
+  eps_fraction: 0.2
 sensors:
   width: 32
+  eps_fraction: 0.2
   updates_per_batch: 8   # 4 096 decisions per batch: a decision is K_p slots of the frozen robot

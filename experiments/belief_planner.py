@@ -7,7 +7,7 @@ and the oracle planner (true map) with every benchmark's information — OC (the
 slot), CC, RC, DJCC's predetermined ALOHA buoys, no sender at all (the robot's field of view) —
 and with the learned senders of the committed CJCC runs, on both tasks; muling also with a weak
 target drift (`env.drift_power=32`, targets move ~1 cell per coordinate), since SPEC's drift is a
-reading the paper cannot settle. Writes summary.md and results.json. README, "The belief planner".
+reading the paper cannot settle. Writes summary.md and results.json. docs/findings.md, "What does each channel's information buy without learning?".
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ Plays one greedy episode on each of --envs fresh grids with the run's sender and
 (or a planner in its place) and counts, per episode: distinct cells visited; slots in which the
 move left the robot in place (a push against the edge or an obstacle), by action and row; slots
 in which its belief holds a target (a sighting it has not yet cleared by going there); and, in the
-failed episodes, how many targets were left. README, "Why partial-information muling fails".
+failed episodes, how many targets were left. docs/findings.md, "Why does partial-information muling fail at the laptop budget?".
 """
 
 from __future__ import annotations

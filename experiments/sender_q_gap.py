@@ -5,7 +5,7 @@
 Plays the run's greedy robot and buoys on fresh grids (seed --seed) and, at every communication
 slot, reads each buoy's two action values from its Q-network: the gap's distribution over
 decisions and buoys, per buoy, and how often transmitting is preferred (the greedy buoy transmits
-exactly when the gap is > 0). README, "DJCC: why the buoys stay silent".
+exactly when the gap is > 0). docs/findings.md, "Why do DJCC's buoys stay silent, and what makes them talk?".
 """
 
 from __future__ import annotations

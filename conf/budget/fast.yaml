@@ -1,6 +1,6 @@
 # @package _global_
 # The default (`make run`): one experiment in minutes on a 2-core CPU. Same learner and reward
-# choices as budget=laptop (see there and the README), two rounds, 2 000 test episodes.
+# choices as budget=laptop (see there and docs/fidelity.md), two rounds, 2 000 test episodes.
 budget:
   name: fast
   robot_episodes: 1500

@@ -1,8 +1,8 @@
 # @package _global_
-# `make reproduce`: all ten settings on a 2-core CPU (README, "Reproduction"). One round
+# `make reproduce`: all ten settings on a 2-core CPU (docs/findings.md). One round
 # (robot with the predetermined sender, then sensors, then the final robot phase), N_test = 10 000.
 # Learner and reward choices for short budgets, each measured on OC muling, 1 500 episodes
-# (README): conv width 32 (2.7x cheaper per step than Table I's 64) with 8 gradient steps per
+# (docs/findings.md): conv width 32 (2.7x cheaper per step than Table I's 64) with 8 gradient steps per
 # batch, and env.retreat_penalty, without which the robot learns to step toward a goal and back.
 budget:
   name: laptop

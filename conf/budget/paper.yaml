@@ -1,7 +1,7 @@
 # @package _global_
 # Table II: N_train^l = 100 000, N_train^g = 500 000, N_round = 2, N_test = 10 000: episode counts
 # and rounds exactly. The learner settings are this project's (docs: fidelity table), chosen by
-# measurement on OC muling (README, "Reproducing the paper"):
+# measurement on OC muling (docs/fidelity.md, docs/findings.md):
 # - 256 grids × 16 slots per collector batch (4 096 robot slots; the fused step's sweet spot);
 # - replay ratio 1 for the robot (32 gradient steps × 128 samples per 4 096-slot batch): at
 #   Table II's own 4 steps per batch the robot makes ~10 000 gradient steps in 100 000 episodes and

@@ -2,7 +2,7 @@
 network: tiled     # Table I's widths, kernels that see every cell; table1 = SPEC literal (blind to 95 cells)
 width: 64         # conv channels (Table I)
 share_params: false
-lr: 1.0e-3        # Table II's 1e-5 is budget=paper's; short budgets need a larger step
+lr: 1.0e-3        # every budget; Table II's ζ = 1e-5 does not move in 10^4-10^5 steps (docs/fidelity.md)
 gamma: 0.95
 n_steps: 1        # robot: n-step TD targets (TorchRL MultiStep); 1 = the paper's DQN
 double_dqn: false

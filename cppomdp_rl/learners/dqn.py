@@ -31,7 +31,7 @@ class DQNConfig:
     network: str = "tiled"  # "tiled" (Table I, every cell seen), "table1" (SPEC, literal), "text"
     width: int = 64  # conv channels (Table I: 64); 32 trains ~2.7x faster on a CPU
     share_params: bool = False  # sensors only: one network for all buoys, with an agent-id input
-    lr: float = 1e-3  # Table II's ζ = 1e-5 is budget=paper's; short budgets need a larger step
+    lr: float = 1e-3  # Table II's ζ = 1e-5 does not move in 10^4-10^5 steps (docs/fidelity.md)
     gamma: float = 0.95  # Table II's λ; for the sensors, per decision (K_p slots)
     n_steps: int = 1  # robot only: n-step TD targets (1 = the paper's one-step DQN)
     double_dqn: bool = False

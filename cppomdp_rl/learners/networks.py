@@ -10,7 +10,7 @@ cell reaches the output. `text` is the text's "four convolutional layers followe
 connected layers": conv 3×3 s1,s1,s2,s2 → 64 (12 → 12 → 12 → 6 → 3), linear 576 → 64, ReLU,
 linear 64 → |A|.
 
-Two cheaper families, for CPU budgets (a conv step costs ~7× an MLP step on this CPU: README):
+Two cheaper families, for CPU budgets (a conv step costs ~7× an MLP step on this CPU: docs/performance.md):
 `mlp` flattens the map into an MLP (256, 256); `ego` (robot only) first re-centres the map on the
 robot (`EgoCentre`: a (2N−1)×(2N−1) canvas, one channel marking on-map cells in place of the now
 constant robot one-hot), then the same MLP. Moving toward a target is then the same input→action
@@ -84,9 +84,10 @@ class Precision(nn.Module):
 
     A mixin for the Q-networks below, so that the precision changes no parameter name: a policy
     trained in bf16 loads into an fp32 network and back. Parameters, gradients and Adam's state stay
-    float32 (autocast casts per op), so no loss scaling is needed. On CPUs with AMX-bf16 the
-    convolutions and matmuls run ~2x faster (docs/performance.md); the Q-values then carry bf16's
-    ~3 significant digits, which changes the greedy action on near-ties.
+    float32 (autocast casts per op), so no loss scaling is needed. Measured on a 2-vCPU Xeon with
+    AMX-bf16 (docs/performance.md): robot inference ~1.6x faster, its update ~1.2x, the buoys'
+    inference slower, and no gain inside the training loop. The Q-values carry bf16's ~3
+    significant digits, which changes the greedy action on near-ties.
     """
 
     precision = "fp32"

@@ -1,7 +1,7 @@
 """The fused CPU step: `step.cpp`, built on first use by torch.utils.cpp_extension.
 
 `CPPOMDPEnv(backend="fused")` runs each slot as two C++ loops over the grids instead of ~150
-tensor ops (README, "Environment throughput"); `backend="torch"` is the tensor step, which runs
+tensor ops (docs/performance.md, "Environment throughput"); `backend="torch"` is the tensor step, which runs
 on any device; `backend="auto"` (the default) takes the fused step on the CPU when it builds.
 The first build takes ~45 s on a 2-core CPU (a C++ compiler and ninja are needed) and is cached
 by torch in TORCH_EXTENSIONS_DIR (default ~/.cache/torch_extensions).

@@ -1,0 +1,116 @@
+"""The headline table: per setting, the paper's median, this repo's learned robot at the laptop
+budget and at Table II's budget, and the belief planner with the same information.
+
+    python experiments/headline.py [--check]
+
+Reads only committed files: experiments/results/runs/*/ (budget=laptop, `make reproduce`),
+experiments/results/paper_budget/runs/*/ (budget=paper) and experiments/results/belief_planner/
+results.json. Writes docs/results/headline.md and the same table into README.md between the
+`<!-- headline:start -->` and `<!-- headline:end -->` markers. With --check it writes nothing and
+exits 1 if either file differs from what it would write.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+RESULTS = HERE / "results"
+TASKS = ("debris", "muling")
+STRATEGIES = ("oc", "cjcc", "djcc", "cc", "rc")
+PAPER_MEDIAN = {  # Fig. 6 as the paper's text reports it
+    ("muling", "oc"): "22", ("muling", "cjcc"): "26", ("muling", "djcc"): "30", ("muling", "cc"): "32",
+    ("muling", "rc"): "39", ("debris", "oc"): "< 30", ("debris", "cc"): "57", ("debris", "rc"): "fails > 50 %",
+    ("debris", "cjcc"): "close to OC", ("debris", "djcc"): "close to OC",
+}
+# The belief planner's row with each strategy's information (belief_planner/results.json, drift 2).
+# CJCC: beside the learned laptop-budget senders; DJCC: its round-1 sender (ALOHA).
+BELIEF_INFO = {"oc": "OC", "cc": "CC", "rc": "RC", "djcc": "DJCC round 1 (ALOHA)", "cjcc": "CJCC sender"}
+START, END = "<!-- headline:start -->", "<!-- headline:end -->"
+
+
+def learned(runs: Path, setting: str) -> str:
+    """'median [p5–p95], success' over the pooled test episodes of every seed of `setting`."""
+    dirs = sorted(d for d in runs.glob(f"{setting}_s*") if (d / "results.json").is_file())
+    if not dirs:
+        return "not trained yet"
+    n = np.concatenate([np.load(d / "n_step_test.npy") for d in dirs]).astype(float)
+    results = [json.loads((d / "results.json").read_text()) for d in dirs]
+    w = [r["evaluation"]["episodes"] if "episodes" in r["evaluation"] else r["config"]["budget"]["n_test"]
+         for r in results]
+    success = sum(r["evaluation"]["success_rate"] * k for r, k in zip(results, w)) / sum(w)
+    p5, p50, p95 = np.percentile(n, [5, 50, 95])
+    seeds = f", {len(dirs)} seeds" if len(dirs) > 1 else ""
+    return f"{p50:.0f} [{p5:.0f}–{p95:.0f}], {success:.0%}{seeds}"
+
+
+def belief(rows: list[dict], task: str, strategy: str) -> str:
+    info = BELIEF_INFO[strategy]
+    hits = [r for r in rows if r["task"] == task and r["drift_power"] == 2.0 and r["robot"] == "belief"
+            and r["information"].startswith(info)]
+    if not hits:
+        return "–"
+    med = sorted(int(r["n_step_p50"]) for r in hits)
+    succ = [r["success_rate"] for r in hits]
+    if len(hits) == 1:
+        r = hits[0]
+        cell = f"{r['n_step_p50']:.0f} [{r['n_step_p5']:.0f}–{r['n_step_p95']:.0f}], {r['success_rate']:.0%}"
+    else:  # one row per learned sender: the range over senders
+        cell = f"{med[0]}–{med[-1]}, {min(succ):.0%}–{max(succ):.0%} ({len(hits)} senders)"
+    return cell + (" (ALOHA)" if strategy == "djcc" else "")
+
+
+def table() -> str:
+    bp = json.loads((RESULTS / "belief_planner" / "results.json").read_text())["rows"]
+    lines = [
+        "N_step on the greedy test episodes: median [5th–95th percentile], success (episodes finished "
+        "before K = 100), seeds pooled. Laptop: `make reproduce`; Table II: "
+        "`python experiments/reproduce.py --budget paper`; belief planner: `python experiments/belief_planner.py`.",
+        "",
+        "| task | setting | paper median | laptop budget | Table II budget | belief planner, same information |",
+        "|---|---|---|---|---|---|",
+    ]
+    for task in TASKS:
+        for s in STRATEGIES:
+            setting = f"{s}_{task}"
+            lines.append(f"| {task} | {s.upper()} | {PAPER_MEDIAN[(task, s)]} | {learned(RESULTS / 'runs', setting)} | "
+                         f"{learned(RESULTS / 'paper_budget' / 'runs', setting)} | {belief(bp, task, s)} |")
+    return "\n".join(lines) + "\n"
+
+
+def spliced(readme: str, body: str) -> str:
+    if START not in readme or END not in readme:
+        raise ValueError(f"README.md has no {START} … {END} block to fill")
+    head, rest = readme.split(START, 1)
+    _, tail = rest.split(END, 1)
+    return f"{head}{START}\n{body}{END}{tail}"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--check", action="store_true", help="exit 1 if the committed files are stale; write nothing")
+    a = ap.parse_args(argv)
+    body = table()
+    page = ROOT / "docs" / "results" / "headline.md"
+    readme = ROOT / "README.md"
+    want = {page: "# Headline results\n\n" + body, readme: spliced(readme.read_text(), body)}
+    stale = [p for p, text in want.items() if not p.is_file() or p.read_text() != text]
+    if a.check:
+        for p in stale:
+            print(f"{p.relative_to(ROOT)} is stale: run python experiments/headline.py")
+        return 1 if stale else 0
+    page.parent.mkdir(parents=True, exist_ok=True)
+    for p, text in want.items():
+        p.write_text(text)
+    print(f"wrote {page.relative_to(ROOT)} and the README block")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

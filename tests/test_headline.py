@@ -1,0 +1,38 @@
+"""experiments/headline.py: the README's headline table is generated from the committed results."""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "experiments"))
+import headline  # noqa: E402
+
+
+def test_committed_headline_table_is_up_to_date():
+    assert headline.main(["--check"]) == 0, "run python experiments/headline.py and commit the result"
+
+
+def fake_run(root: Path, name: str, n_step: list[int], success: float) -> None:
+    d = root / name
+    d.mkdir(parents=True)
+    np.save(d / "n_step_test.npy", np.asarray(n_step, dtype=np.int16))
+    (d / "results.json").write_text(json.dumps({"evaluation": {"episodes": len(n_step), "success_rate": success}}))
+
+
+def test_learned_cell_pools_the_seeds(tmp_path):
+    fake_run(tmp_path, "cc_muling_s0", [10] * 50, 1.0)
+    fake_run(tmp_path, "cc_muling_s1", [100] * 150, 0.0)
+    fake_run(tmp_path, "cc_muling_s2_extra", [10], 1.0)  # another setting's prefix: s2_extra is still a seed dir
+    cell = headline.learned(tmp_path, "cc_muling")
+    assert cell.startswith("100 [10–100], ") and cell.endswith(", 3 seeds"), cell
+    assert headline.learned(tmp_path, "oc_muling") == "not trained yet"
+
+
+def test_splice_needs_both_markers():
+    assert headline.spliced(f"a\n{headline.START}\nold\n{headline.END}\nb", "new\n") == \
+        f"a\n{headline.START}\nnew\n{headline.END}\nb"
+    with pytest.raises(ValueError, match="headline:start"):
+        headline.spliced("no markers", "x")

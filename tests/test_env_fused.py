@@ -97,10 +97,11 @@ def test_train_config_rejects_an_unknown_backend():
         validate(TrainConfig(env_backend="gpu"))
 
 
-@pytest.mark.parametrize("group,value,match", [("robot", 4, "robot action = 4"), ("sensors", 9, "sensor action = 9")])
-def test_an_action_out_of_range_is_an_error_not_a_wild_read(group, value, match):
+@pytest.mark.parametrize("group,value", [("robot", 4), ("sensors", 9)])
+def test_an_action_out_of_range_is_an_error_not_a_wild_read(group, value):
+    # Checked in Python before the C++ step runs (tests/test_env_atomic_step.py: on both backends).
     env = CPPOMDPEnv(num_envs=3, task="debris", channel="centralized", backend="fused")
     td = env.reset().update(env.full_action_spec.zero())
     td[group, "action"][1] = value
-    with pytest.raises(RuntimeError, match=match):
+    with pytest.raises(ValueError, match=rf"\('{group}', 'action'\)={value} is out of range"):
         env.step(td)

@@ -166,7 +166,8 @@ def test_done_rows_stay_frozen(task, channel):
     obs = td["robot", "observation"].clone()
     sobs = td["sensors", "observation"].clone()
     for _ in range(4):
-        out, td = do_step(env, td, torch.randint(4, (3,), generator=gen), torch.ones(3, env.G, dtype=torch.long))
+        talk = torch.full((3, env.G), env.cfg.sensor_actions - 1)  # the last valid action (oracle: its only one)
+        out, td = do_step(env, td, torch.randint(4, (3,), generator=gen), talk)
         assert (out["next", "robot", "reward"] == 0).all()
         assert (out["next", "sensors", "reward"] == 0).all()
         assert (td["robot", "observation"] == obs).all()

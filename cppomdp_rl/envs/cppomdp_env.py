@@ -288,14 +288,35 @@ class CPPOMDPEnv(EnvBase):
             "targets": self._none_long if debris else sc.targets, "active": self._none_bool if debris else sc.active,
         }
 
+    def checked_action(self, key: tuple[str, str], action: torch.Tensor | None) -> torch.Tensor:
+        """`action` of `key` ("robot" or "sensors") as a long tensor, or a ValueError naming the key.
+
+        Called before the step changes anything, for both backends alike: a rejected step leaves the
+        env as it was, and no backend reads a bad index its own way (the tensor step would take -1
+        as the last move or block, the distributed channel any value but 1 as silence)."""
+        group = key[0]
+        shape = (self.B,) if group == "robot" else (self.B, self.G)
+        n = 4 if group == "robot" else self.cfg.sensor_actions
+        if not isinstance(action, torch.Tensor):
+            raise ValueError(f"{key} is missing or not a tensor: got {type(action).__name__}")
+        if action.dtype.is_floating_point or action.dtype.is_complex or action.dtype == torch.bool:
+            raise ValueError(f"{key} has dtype {action.dtype}: must be an integer tensor of action indices")
+        if tuple(action.shape) != shape:
+            raise ValueError(f"{key} has shape {tuple(action.shape)}: must be {shape}")
+        action = action.long()
+        lo, hi = torch.stack(list(torch.aminmax(action))).tolist()  # B, G >= 1; one device sync
+        if lo < 0 or hi >= n:
+            raise ValueError(f"{key}={lo if lo < 0 else hi} is out of range: must be in [0, {n})")
+        return action
+
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        action = self.checked_action(("robot", "action"), tensordict.get(("robot", "action"), None))
+        sensor_action = self.checked_action(("sensors", "action"), tensordict.get(("sensors", "action"), None))
         if self.backend == "fused":
-            return self._step_fused(tensordict)
-        cfg, grid, B = self.cfg, self.grid, self.B
+            return self._step_fused(action, sensor_action)
+        cfg, grid = self.cfg, self.grid
         live = ~self.done
         comm = live & (self.k % cfg.K_p == 0)
-        action = tensordict.get(("robot", "action")).reshape(B).long()
-        sensor_action = tensordict.get(("sensors", "action")).reshape(B, self.G).long()
 
         # 1. The move, against the map of slot k.
         attempted = self.pos + grid.moves[action]
@@ -347,12 +368,11 @@ class CPPOMDPEnv(EnvBase):
 
         return self._observe(reward[:, None], sensor_reward[..., None])
 
-    def _step_fused(self, tensordict: TensorDictBase) -> TensorDictBase:
+    def _step_fused(self, action: torch.Tensor, sensor_action: torch.Tensor) -> TensorDictBase:
         """The same slot as `_step`, as one C++ call (envs/fused/step.cpp) that draws the drift's
-        random numbers from `self.rng` as `_step` draws them."""
-        cfg, B, a = self.cfg, self.B, self._fused_args()
-        action = tensordict.get(("robot", "action")).reshape(B).long().contiguous()
-        sensor_action = tensordict.get(("sensors", "action")).reshape(B, self.G).long().contiguous()
+        random numbers from `self.rng` as `_step` draws them; the actions are already checked."""
+        cfg, a = self.cfg, self._fused_args()
+        action, sensor_action = action.contiguous(), sensor_action.contiguous()
         (reward, sensor_reward, self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll,
          self.ep_deliv, self.obs, live, block) = self._kernels.fused_step(
             action, sensor_action, self.rng, self.scenario.drifter.cdf, self.pos, self.vessel, self.k,

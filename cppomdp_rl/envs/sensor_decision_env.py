@@ -56,8 +56,11 @@ class SensorDecisionEnv(EnvBase):
 
     @torch.no_grad()
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        # Checked before the window's first slot touches anything (the slot counter, the inner td).
+        key = ("sensors", "action")
+        action = self.env.checked_action(key, tensordict.get(key, None))
         td = self._inner
-        td.set(("sensors", "action"), tensordict.get(("sensors", "action")))
+        td.set(key, action)
         window = torch.zeros(self.env.B, self.env.G, 1, device=self.device)
         for _ in range(self.K_p):
             self._slots += (~self.env.done).sum()  # a tensor: no device sync per slot

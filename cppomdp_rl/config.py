@@ -8,19 +8,20 @@ learner/ and experiment/.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field, fields
 from typing import Optional
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
-from .envs.config import EnvConfig
+from .envs.config import EnvConfig, finite_in
 from .envs.fused import BACKENDS
 from .learners.dqn import DQNConfig
 from .learners.networks import PRECISIONS, ROBOT_ONLY
 from .senders import SENDERS
+from .strategies import strategy_of
 
-STRATEGIES = ("cjcc", "djcc", "cc", "rc", "oc")
 
 
 @dataclass
@@ -88,16 +89,19 @@ def to_dataclass(cfg) -> TrainConfig:
     return validate(obj)
 
 
+MAX_SEED = 2**63 - 1  # torch.manual_seed takes a uint64 (2**64 overflows it); an int64 fits numpy and TensorBoard
+
+
 def validate(cfg: TrainConfig) -> TrainConfig:
     def need(ok, key, value, allowed):
         if not ok:
             raise ValueError(f"{key}={value!r} is invalid: must be {allowed}")
 
     s, b = cfg.strategy, cfg.budget
-    need(s.name in STRATEGIES, "strategy.name", s.name, f"one of {STRATEGIES}")
     need(s.sender in SENDERS, "strategy.sender", s.sender, f"one of {sorted(SENDERS)}")
+    strategy_of(cfg).check(cfg)  # channel, learning groups, sender and run name bound to strategy.name
     if s.aloha_p is not None:
-        need(0 <= s.aloha_p <= 1, "strategy.aloha_p", s.aloha_p, "in [0, 1] or null")
+        need(finite_in(s.aloha_p, 0, 1), "strategy.aloha_p", s.aloha_p, "in [0, 1] or null")
     if s.learn_sensors:
         need(cfg.env.channel != "oracle", "strategy.learn_sensors", s.learn_sensors,
              "false with env.channel='oracle' (nothing to learn)")
@@ -114,11 +118,26 @@ def validate(cfg: TrainConfig) -> TrainConfig:
         need(getattr(b, key) >= 0, f"budget.{key}", getattr(b, key), ">= 0 (0 means the robot phase's value)")
     need(b.sensor_episodes >= 0, "budget.sensor_episodes", b.sensor_episodes, ">= 0")
     need(b.n_rounds >= 1, "budget.n_rounds", b.n_rounds, ">= 1")
-    need(cfg.device == "cpu" or cfg.device.startswith("cuda"), "device", cfg.device, "'cpu' or 'cuda[:i]'")
+    need(isinstance(cfg.seed, int) and 0 <= cfg.seed <= MAX_SEED, "seed", cfg.seed, "an integer in [0, 2**63-1]")
+    check_device(cfg.device)
     need(cfg.threads >= 0, "threads", cfg.threads, ">= 0")
     need(cfg.precision in PRECISIONS, "precision", cfg.precision, f"one of {PRECISIONS}")
     need(cfg.env_backend in BACKENDS, "env_backend", cfg.env_backend, f"one of {BACKENDS}")
     return cfg
+
+
+def check_device(device: str, key: str = "device") -> None:
+    """A ValueError naming `key` unless `device` is the CPU or a CUDA device this machine has:
+    checked with the config, before anything is written, not at the first tensor."""
+    m = re.fullmatch(r"cuda(?::(\d+))?", device)
+    if device != "cpu" and m is None:
+        raise ValueError(f"{key}={device!r} is invalid: must be 'cpu' or 'cuda[:i]'")
+    if m is not None:
+        import torch
+
+        count = torch.cuda.device_count() if torch.cuda.is_available() else 0
+        if int(m.group(1) or 0) >= count:
+            raise ValueError(f"{key}={device!r} is invalid: this machine has {count} CUDA device(s); use device=cpu")
 
 
 def flat_dict(cfg: TrainConfig) -> dict:

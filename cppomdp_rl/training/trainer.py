@@ -24,8 +24,7 @@ from ..config import TrainConfig, flat_dict
 from ..envs import CPPOMDPEnv
 from ..envs.sensor_decision_env import SensorDecisionEnv
 from ..learners.dqn import DQNLearner
-from ..senders import make_sender
-from ..senders.base import CommSlotsOnly
+from ..strategies import strategy_of
 from . import checkpoint
 from .rounds import Phase, schedule
 
@@ -65,6 +64,7 @@ class Trainer:
         self.device = torch.device(cfg.device)
         self.ckpt_dir = self.run_dir / "checkpoints"
         torch.manual_seed(cfg.seed)
+        self.strategy = strategy_of(cfg)
         self.learners = {"robot": DQNLearner("robot", cfg.robot, cfg.env, self.device, cfg.precision)}
         if cfg.strategy.learn_sensors:
             self.learners["sensors"] = DQNLearner("sensors", cfg.sensors, cfg.env, self.device, cfg.precision)
@@ -106,11 +106,7 @@ class Trainer:
 
     # ------------------------------------------------------------------ policies
     def sender_for(self, phase: Phase, seed: int):
-        s = self.cfg.strategy
-        if phase.sensors_from == "learned":
-            return CommSlotsOnly(self.learners["sensors"].greedy)
-        kwargs = {"p": s.aloha_p} if s.sender == "aloha" else {}
-        return make_sender(s.sender, self.cfg.env, seed=seed, **kwargs)
+        return self.strategy.sender_for(phase, self.learners, self.cfg, seed)
 
     def final_sender(self, seed: int):
         last = self.phases[-1]

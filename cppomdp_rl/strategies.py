@@ -1,0 +1,76 @@
+"""The five strategies of the paper, each one object that owns what makes it that strategy.
+
+A strategy fixes the channel, whether the sensors learn, which predetermined senders it may use
+(round 1 of JCC, or the benchmark's only sender) and which sender acts in each phase. The run's
+name is `<strategy>_<task>`. A config whose `strategy.*`, `env.channel` or `experiment` keys
+contradict the strategy named by `strategy.name` is rejected naming both keys, so that no run is
+ever labelled as a strategy it is not (`+experiment=cjcc_muling env.channel=distributed` would
+otherwise train DJCC's channel under CJCC's name).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+BLOCK_SENDERS = ("closest", "random", "round_robin", "max_age")  # one block per grid: any channel
+
+
+@dataclass(frozen=True)
+class Strategy:
+    name: str
+    channel: str
+    learn_sensors: bool
+    senders: tuple[str, ...]  # the predetermined senders this strategy may use
+    about: str
+
+    def run_name(self, task: str) -> str:
+        return f"{self.name}_{task}"
+
+    def check(self, cfg) -> None:
+        """Raise a ValueError naming both keys where `cfg` (a TrainConfig) contradicts this strategy."""
+        s = cfg.strategy
+
+        def clash(key: str, value, wanted) -> None:
+            if value != wanted:
+                raise ValueError(f"{key}={value!r} contradicts strategy.name={self.name!r} ({self.about}): "
+                                 f"{self.name} needs {key}={wanted!r}")
+
+        clash("strategy.channel", s.channel, self.channel)
+        clash("env.channel", cfg.env.channel, self.channel)
+        clash("strategy.learn_sensors", s.learn_sensors, self.learn_sensors)
+        if s.sender not in self.senders:
+            raise ValueError(f"strategy.sender={s.sender!r} contradicts strategy.name={self.name!r} ({self.about}): "
+                             f"{self.name} takes strategy.sender in {self.senders}")
+        clash("experiment", cfg.experiment, self.run_name(cfg.env.task))
+
+    def sender_for(self, phase, learners: dict, cfg, seed: int):
+        """The sensors' policy in `phase`: the learned sensors' greedy policy once they have
+        trained, else this strategy's predetermined sender."""
+        from .senders import make_sender
+        from .senders.base import CommSlotsOnly
+
+        if phase.sensors_from == "learned":
+            return CommSlotsOnly(learners["sensors"].greedy)
+        s = cfg.strategy
+        kwargs = {"p": s.aloha_p} if s.sender == "aloha" else {}
+        return make_sender(s.sender, cfg.env, seed=seed, **kwargs)
+
+
+STRATEGIES: dict[str, Strategy] = {s.name: s for s in (
+    Strategy("cjcc", "centralized", True, BLOCK_SENDERS, "joint training on the centralized channel"),
+    Strategy("djcc", "distributed", True, ("aloha", "silent", *BLOCK_SENDERS),
+             "joint training on the distributed collision channel"),
+    Strategy("cc", "centralized", False, ("closest",), "the closest block, only the robot learns"),
+    Strategy("rc", "centralized", False, ("random",), "a random block, only the robot learns"),
+    Strategy("oc", "oracle", False, ("silent",), "the whole map every slot, only the robot learns"),
+)}
+
+
+def strategy_of(cfg) -> Strategy:
+    name = cfg.strategy.name
+    if name not in STRATEGIES:
+        raise ValueError(f"strategy.name={name!r} is invalid: must be one of {tuple(STRATEGIES)}")
+    return STRATEGIES[name]
+
+
+__all__ = ["Strategy", "STRATEGIES", "strategy_of"]

@@ -68,8 +68,13 @@ def run(ec: EvaluateConfig) -> dict:
     from .senders import make_sender
     from .training.evaluation import evaluate
 
+    from .config import MAX_SEED, check_device
+
     if ec.n_test < 1 or ec.num_envs < 1:
         raise ValueError(f"n_test={ec.n_test} and num_envs={ec.num_envs} must be >= 1")
+    if not 0 <= ec.seed <= MAX_SEED:
+        raise ValueError(f"seed={ec.seed!r} is invalid: must be an integer in [0, 2**63-1]")
+    check_device(ec.device)
     if ec.robot is not None and ec.robot not in ROBOTS:
         raise ValueError(f"robot={ec.robot!r} is invalid: must be one of {ROBOTS} (or omitted with run_dir)")
     if ec.run_dir:

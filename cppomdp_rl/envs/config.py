@@ -6,11 +6,25 @@ Every number the paper or SPEC.md fixes lives here with its default; `validate()
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
+
+from .grid import drift_cdf
 
 TASKS = ("debris", "muling")
 CHANNELS = ("centralized", "distributed", "oracle")
 SIGMA_SCHEDULES = ("constant", "progress")
+# Rewards and penalties are float32 in the env and the DQN targets: bounded far below overflow.
+MAX_REWARD = 1e6
+MAX_DRIFT_POWER = 100.0
+
+
+def finite_in(x, lo: float, hi: float, open_lo: bool = False) -> bool:
+    """x is a real number (not a bool), finite and in [lo, hi] ((lo, hi] with open_lo): NaN, inf
+    and overflowing values fail every float key's check, not only the ones a comparison catches."""
+    if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+        return False
+    return (lo < x if open_lo else lo <= x) and x <= hi
 
 
 @dataclass
@@ -87,12 +101,13 @@ class EnvConfig:
         need(isinstance(self.K_p, int) and 1 <= self.K_p <= self.K, "K_p", f"an integer in [1, K={self.K}]")
         if self.channel == "distributed":
             need(self.G == self.C, "G", f"equal to the number of blocks C={self.C} (one buoy per block)")
-        need(self.v_l >= 0, "v_l", ">= 0")
-        need(self.rho > 0, "rho", "> 0")
-        need(self.sigma >= 0, "sigma", ">= 0")
-        need(self.eta >= 0, "eta", ">= 0")
+        need(finite_in(self.v_l, 0, 2 * self.N), "v_l", f"finite, in [0, 2N={2 * self.N}] (2N sees the whole grid)")
+        need(finite_in(self.rho, 0, MAX_REWARD, open_lo=True), "rho", f"finite, in (0, {MAX_REWARD:g}]")
+        need(finite_in(self.sigma, 0, MAX_REWARD), "sigma", f"finite, in [0, {MAX_REWARD:g}]")
+        need(finite_in(self.eta, 0, MAX_REWARD), "eta", f"finite, in [0, {MAX_REWARD:g}]")
         need(isinstance(self.n_targets, int) and 1 <= self.n_targets <= 2, "n_targets", "1 or 2")
-        need(self.drift_power >= 0, "drift_power", ">= 0")
+        need(finite_in(self.drift_power, 0, MAX_DRIFT_POWER), "drift_power", f"finite, in [0, {MAX_DRIFT_POWER:g}]")
+        drift_cdf(self.N, self.drift_power)  # the dynamics' table itself must be finite (N**drift_power)
         need(isinstance(self.aoi_cap, int) and 0 <= self.aoi_cap <= 255, "aoi_cap", "an integer in [0, 255] (0 means K)")
         need(self.aoi_max <= 255, "K", "<= 255 unless aoi_cap is set (AoI is stored as uint8)")
         return self

@@ -50,15 +50,24 @@ class Grid:
         return ((pos >= 0) & (pos < self.N)).all(-1)
 
 
+def drift_cdf(N: int, power: float, device: torch.device | str = "cpu") -> torch.Tensor:
+    """[prev, next] float64 CDF of P(z' = z) ∝ (N - |z - z_prev|)^power; a ValueError naming
+    env.drift_power where N^power overflows (inf / inf would be a NaN table: every draw column 0)."""
+    z = torch.arange(N, device=device, dtype=torch.float64)
+    w = (N - (z[None, :] - z[:, None]).abs()) ** power
+    cdf = (w / w.sum(-1, keepdim=True)).cumsum(-1)
+    if not bool(torch.isfinite(cdf).all()):
+        raise ValueError(f"env.drift_power={power!r} is invalid: the drift table is not finite for N={N} "
+                         f"(N**drift_power overflows)")
+    cdf[:, -1] = 1.0 + 1e-6  # guard the float round-off at the top end
+    return cdf
+
+
 class DriftSampler:
     """Draws z' with P(z' = z) ∝ (N - |z - z_prev|)^power, per coordinate, by inverse CDF."""
 
     def __init__(self, N: int, power: float, device: torch.device):
-        z = torch.arange(N, device=device, dtype=torch.float64)
-        w = (N - (z[None, :] - z[:, None]).abs()) ** power  # [prev, next]
-        cdf = (w / w.sum(-1, keepdim=True)).cumsum(-1)
-        cdf[:, -1] = 1.0 + 1e-6  # guard the float round-off at the top end
-        self.cdf = cdf.float()
+        self.cdf = drift_cdf(N, power, device).float()
 
     def __call__(self, prev: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
         u = torch.rand(prev.shape, generator=generator, device=prev.device)

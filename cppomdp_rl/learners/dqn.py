@@ -57,28 +57,31 @@ class DQNConfig:
             if not ok:
                 raise ValueError(f"{name}.{key}={getattr(self, key)!r} is invalid: must be {allowed}")
 
+        from ..envs.config import finite_in  # every float key: finite and in a stated range
+
         need(self.network in ARCHITECTURES, "network", f"one of {ARCHITECTURES}")
         need(self.width >= 1, "width", ">= 1")
-        need(self.lr > 0, "lr", "> 0")
+        need(finite_in(self.lr, 0, 1, open_lo=True), "lr", "finite, in (0, 1]")
         need(isinstance(self.n_steps, int) and self.n_steps >= 1, "n_steps", "an integer >= 1")
         if name == "sensors":  # a buoy's step already spans K_p slots; its reward is per buoy
             need(self.n_steps == 1, "n_steps", "1 for the sensors")
-        need(0 <= self.gamma <= 1, "gamma", "in [0, 1]")
+        need(finite_in(self.gamma, 0, 1), "gamma", "in [0, 1]")
         need(self.loss_function in ("l2", "smooth_l1", "l1"), "loss_function", "'l2', 'smooth_l1' or 'l1'")
         need(self.batch_size >= 1, "batch_size", ">= 1")
         need(self.buffer_size >= self.batch_size, "buffer_size", f">= batch_size={self.batch_size}")
         need(self.updates_per_batch >= 0, "updates_per_batch", ">= 0")
         need(self.warmup >= 0, "warmup", ">= 0")
         need(self.target_update in ("soft", "hard"), "target_update", "'soft' or 'hard'")
-        need(0 < self.tau <= 1, "tau", "in (0, 1]")
+        need(finite_in(self.tau, 0, 1, open_lo=True), "tau", "in (0, 1]")
         need(self.hard_update_period >= 1, "hard_update_period", ">= 1")
-        need(0 <= self.eps_end <= self.eps_init <= 1, "eps_init", f"in [eps_end={self.eps_end}, 1]")
-        need(0 < self.eps_fraction <= 1, "eps_fraction", "in (0, 1]")
-        need(self.max_grad_norm > 0, "max_grad_norm", "> 0")
+        need(finite_in(self.eps_end, 0, 1), "eps_end", "in [0, 1]")
+        need(finite_in(self.eps_init, self.eps_end, 1), "eps_init", f"in [eps_end={self.eps_end}, 1]")
+        need(finite_in(self.eps_fraction, 0, 1, open_lo=True), "eps_fraction", "in (0, 1]")
+        need(finite_in(self.max_grad_norm, 0, 1e6, open_lo=True), "max_grad_norm", "finite, in (0, 1e6]")
         if self.explore_probs is not None:
             p = self.explore_probs
-            need(len(p) >= 1 and min(p) >= 0 and abs(sum(p) - 1) < 1e-3, "explore_probs",
-                 "null or a list of probabilities >= 0 summing to 1")
+            need(len(p) >= 1 and all(finite_in(x, 0, 1) for x in p) and abs(sum(p) - 1) < 1e-3, "explore_probs",
+                 "null or a list of probabilities in [0, 1] summing to 1")
             if n_actions is not None:
                 need(len(p) == n_actions, "explore_probs", f"null or {n_actions} probabilities, one per {name} action")
         return self

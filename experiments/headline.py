@@ -18,17 +18,13 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from reproduce import PAPER_MEDIAN  # Fig. 6 as the paper's text reports it
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 RESULTS = HERE / "results"
 TASKS = ("debris", "muling")
 STRATEGIES = ("oc", "cjcc", "djcc", "cc", "rc")
-PAPER_MEDIAN = {  # Fig. 6 as the paper's text reports it
-    ("muling", "oc"): "22", ("muling", "cjcc"): "26", ("muling", "djcc"): "30", ("muling", "cc"): "32",
-    ("muling", "rc"): "39", ("debris", "oc"): "< 30", ("debris", "cc"): "57", ("debris", "rc"): "fails > 50 %",
-    ("debris", "cjcc"): "close to OC", ("debris", "djcc"): "close to OC",
-}
 # The belief planner's row with each strategy's information (belief_planner/results.json, drift 2).
 # CJCC: beside the learned laptop-budget senders; DJCC: its round-1 sender (ALOHA).
 BELIEF_INFO = {"oc": "OC", "cc": "CC", "rc": "RC", "djcc": "DJCC round 1 (ALOHA)", "cjcc": "CJCC sender"}

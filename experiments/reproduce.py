@@ -3,15 +3,19 @@
     python experiments/reproduce.py [--budget laptop] [--seeds 3] [--bench-seeds 1] [--jobs 2]
                                     [--only cjcc_muling,...] [--extra key=value ...]
                                     [--runs-dir experiments/runs] [--out experiments/results]
+                                    [--summary-only]
 
 Runs go to <runs-dir>/<setting>_s<seed>/ (skipped when their results.json exists; one that holds a
 checkpoint but no results is resumed from it, so an interrupted reproduction continues), `--jobs`
 at a time with one torch thread each. The summary goes to <out>: summary.csv, summary.md (N_step mean, 5/25/50/75/95 percentiles and
-success per setting and seed, the oracle planner's row, the paper's medians beside them),
+success per setting and seed, the oracle planner's row, the paper's medians beside them; then
+seeds pooled: IQM and success with stratified bootstrap CIs, the probability of improvement of
+CJCC / DJCC over CC and RC, cppomdp_rl.seed_stats),
 n_step_boxplot_<task>.png, PROVENANCE.md (one entry per call: command, commit, machine, wall time,
 runs trained) and, per run,
 runs/<setting>_s<seed>/ with its config, results, figures and greedy policy weights: enough for
 `python -m cppomdp_rl.evaluate run_dir=experiments/results/runs/<setting>_s<seed>`.
+--summary-only rebuilds the summary from those kept runs without training anything.
 """
 
 from __future__ import annotations
@@ -84,52 +88,24 @@ def keep(run_dir: Path, out: Path) -> None:
         shutil.copytree(run_dir / "figures", dest / "figures", dirs_exist_ok=True)
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--budget", default="laptop")
-    ap.add_argument("--jobs", type=int, default=2, help="runs at a time (one torch thread each)")
-    ap.add_argument("--seeds", type=int, default=3, help="seeds for CJCC and DJCC")
-    ap.add_argument("--bench-seeds", type=int, default=1, help="seeds for the OC, CC and RC benchmarks")
-    ap.add_argument("--only", default="", help="comma-separated settings, e.g. cjcc_muling,cc_muling")
-    ap.add_argument("--extra", nargs="*", default=[], help="more Hydra overrides for every run")
-    ap.add_argument("--runs-dir", type=Path, default=RUNS,
-                    help="where the runs train (long runs: outside the work tree); default experiments/runs")
-    ap.add_argument("--out", type=Path, default=HERE / "results", help="where the summary and kept runs go")
-    ap.add_argument("--threads", type=int, default=0, help="torch threads per run (0: 1 when --jobs > 1)")
-    a = ap.parse_args(argv)
-    only = {s for s in a.only.split(",") if s}
-    unknown = only - {f"{s}_{t}" for s in STRATEGIES for t in TASKS}
-    if unknown:
-        ap.error(f"--only: unknown setting(s) {sorted(unknown)}")
-    if a.jobs < 1:
-        ap.error(f"--jobs={a.jobs} is invalid: must be >= 1")
-    if a.seeds < 1 or a.bench_seeds < 1:
-        ap.error(f"--seeds={a.seeds} and --bench-seeds={a.bench_seeds} must be >= 1")
-    settings = [(task, st, seed) for task in TASKS for st in STRATEGIES
-                if not only or f"{st}_{task}" in only
-                for seed in range(a.seeds if st in ("cjcc", "djcc") else a.bench_seeds)]  # the summary's order
-    longest_first = sorted(settings, key=lambda r: r[1] not in ("cjcc", "djcc"))
-    t0 = time.time()
-    threads = a.threads or (1 if a.jobs > 1 else 0)
-    runs = a.runs_dir.resolve()
-    trained = [r for r in settings if not finished(f"{r[1]}_{r[0]}", r[2], runs)]
-    with ThreadPoolExecutor(a.jobs) as pool:
-        dirs = dict(zip(longest_first, pool.map(
-            lambda r: run_setting(f"{r[1]}_{r[0]}", r[2], a.budget, a.extra, threads, runs), longest_first)))
-    wall = time.time() - t0
-    out = a.out.resolve()
-    out.mkdir(parents=True, exist_ok=True)
-    rows, series = [], {t: {} for t in TASKS}
+def summarize(settings: list[tuple[str, str, int]], out: Path) -> None:
+    """summary.csv, summary.md (per seed, then seeds pooled with bootstrap CIs) and the boxplots,
+    from the kept runs in <out>/runs/: rebuilding them needs no training (--summary-only)."""
+    from cppomdp_rl import seed_stats
+
+    rows, series, by_seed = [], {t: {} for t in TASKS}, {}
     for task, strategy, seed in settings:
-        run_dir = dirs[(task, strategy, seed)]
-        keep(run_dir, out)
+        run_dir = out / "runs" / f"{strategy}_{task}_s{seed}"
         r = json.loads((run_dir / "results.json").read_text())
         rows.append({"task": task, "strategy": strategy.upper(), "seed": seed,
                      **{c: r["evaluation"][c] for c in COLS},
                      "paper_median": PAPER_MEDIAN[(task, strategy)],
                      "episodes_trained": sum(p["episodes"] for p in r["phases"]),
                      "train_wall_s": round(r["train_wall_s"])})
-        series[task].setdefault(strategy.upper(), []).extend(np.load(run_dir / "n_step_test.npy").tolist())
+        n_step = np.load(run_dir / "n_step_test.npy")
+        series[task].setdefault(strategy.upper(), []).extend(n_step.tolist())
+        by_seed.setdefault((task, strategy), []).append(n_step)
+        K = r["config"]["env"]["K"]
         if strategy == "oc" and seed == 0:
             rows.append({"task": task, "strategy": "oracle planner", "seed": seed,
                          **{c: r["oracle_planner"][c] for c in COLS}, "paper_median": "",
@@ -144,12 +120,69 @@ def main(argv=None) -> int:
         vals = [f"{r[c]:.2f}" if c.startswith("success") else f"{r[c]:.1f}" for c in COLS]
         lines.append(f"| {r['task']} | {r['strategy']} | {r['seed']} | " + " | ".join(vals)
                      + f" | {r['paper_median']} | {r['episodes_trained']} | {r['train_wall_s']} |")
+    lines += ["", "Seeds pooled: interquartile mean (IQM) of N_step and success, with 95 % stratified bootstrap "
+              "intervals (1 000 resamples of the test episodes within each seed: they measure test-episode noise, not the spread between seeds, which the per-seed rows show), and the probability that a "
+              "test episode of the setting is shorter than one of CC / RC (ties count ½).", "",
+              "| task | strategy | seeds | IQM N_step [95 % CI] | success [95 % CI] | P(shorter than CC) | "
+              "P(shorter than RC) |", "|---|---|---|---|---|---|---|"]
+    for (task, strategy), samples in by_seed.items():
+        better = {b: seed_stats.fmt(seed_stats.prob_improvement(samples, by_seed[(task, b)]), percent=True)
+                  if strategy in ("cjcc", "djcc") and (task, b) in by_seed else "" for b in ("cc", "rc")}
+        lines.append(f"| {task} | {strategy.upper()} | {len(samples)} | {seed_stats.fmt(seed_stats.iqm_ci(samples))} | "
+                     f"{seed_stats.fmt(seed_stats.success_ci(samples, K), percent=True)} | {better['cc']} | "
+                     f"{better['rc']} |")
     (out / "summary.md").write_text("\n".join(lines) + "\n")
     from cppomdp_rl.training.figures import boxplot
 
     for task, s in series.items():
         if s:
             boxplot(s, out / f"n_step_boxplot_{task}.png", f"{task}: N_step on the test episodes")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--budget", default="laptop")
+    ap.add_argument("--jobs", type=int, default=2, help="runs at a time (one torch thread each)")
+    ap.add_argument("--seeds", type=int, default=3, help="seeds for CJCC and DJCC")
+    ap.add_argument("--bench-seeds", type=int, default=1, help="seeds for the OC, CC and RC benchmarks")
+    ap.add_argument("--only", default="", help="comma-separated settings, e.g. cjcc_muling,cc_muling")
+    ap.add_argument("--extra", nargs="*", default=[], help="more Hydra overrides for every run")
+    ap.add_argument("--runs-dir", type=Path, default=RUNS,
+                    help="where the runs train (long runs: outside the work tree); default experiments/runs")
+    ap.add_argument("--out", type=Path, default=HERE / "results", help="where the summary and kept runs go")
+    ap.add_argument("--threads", type=int, default=0, help="torch threads per run (0: 1 when --jobs > 1)")
+    ap.add_argument("--summary-only", action="store_true",
+                    help="rebuild the summary and boxplots from the kept runs in --out; train nothing")
+    a = ap.parse_args(argv)
+    only = {s for s in a.only.split(",") if s}
+    unknown = only - {f"{s}_{t}" for s in STRATEGIES for t in TASKS}
+    if unknown:
+        ap.error(f"--only: unknown setting(s) {sorted(unknown)}")
+    if a.jobs < 1:
+        ap.error(f"--jobs={a.jobs} is invalid: must be >= 1")
+    if a.seeds < 1 or a.bench_seeds < 1:
+        ap.error(f"--seeds={a.seeds} and --bench-seeds={a.bench_seeds} must be >= 1")
+    settings = [(task, st, seed) for task in TASKS for st in STRATEGIES
+                if not only or f"{st}_{task}" in only
+                for seed in range(a.seeds if st in ("cjcc", "djcc") else a.bench_seeds)]  # the summary's order
+    if a.summary_only:
+        summarize(settings, a.out.resolve())
+        print(f"wrote {a.out / 'summary.csv'}, {a.out / 'summary.md'} and the boxplots")
+        return 0
+    longest_first = sorted(settings, key=lambda r: r[1] not in ("cjcc", "djcc"))
+    t0 = time.time()
+    threads = a.threads or (1 if a.jobs > 1 else 0)
+    runs = a.runs_dir.resolve()
+    trained = [r for r in settings if not finished(f"{r[1]}_{r[0]}", r[2], runs)]
+    with ThreadPoolExecutor(a.jobs) as pool:
+        dirs = dict(zip(longest_first, pool.map(
+            lambda r: run_setting(f"{r[1]}_{r[0]}", r[2], a.budget, a.extra, threads, runs), longest_first)))
+    wall = time.time() - t0
+    out = a.out.resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    for r in settings:
+        keep(dirs[r], out)
+    summarize(settings, out)
     commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, cwd=HERE).stdout.strip()
     dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", "cppomdp_rl", "conf",
                             "experiments/reproduce.py", "pyproject.toml"], capture_output=True, text=True,

@@ -42,6 +42,7 @@ class EvaluateConfig:
     seed: int = 12345
     device: str = "cpu"
     env_backend: str = "auto"  # the simulator's step (see TrainConfig.env_backend)
+    threads: int = 0  # torch intra-op threads, as in training; 0 keeps torch's default
     out: Optional[str] = None
     env: EnvConfig = field(default_factory=EnvConfig)
 
@@ -50,18 +51,28 @@ ConfigStore.instance().store(name="evaluate_schema", node=EvaluateConfig)
 
 
 def load_run(run_dir: Path, device: str = "cpu"):
-    """(TrainConfig, robot greedy policy, sender factory) of a finished run."""
+    """(TrainConfig, robot greedy policy, sender factory) of a finished run: its greedy networks
+    and saved weights only, without a Trainer (no optimizer, replay buffer or global seeding)."""
+    from .learners.dqn import greedy_policy
+    from .strategies import strategy_of
     from .training import checkpoint
+    from .training.rounds import schedule
     from .training.run import load_run_config
-    from .training.trainer import Trainer
 
     cfg = load_run_config(run_dir)
     cfg.device = device
-    trainer = Trainer(cfg, run_dir)
-    state = checkpoint.load(Path(run_dir) / "checkpoints" / "policy.pt")
-    for g, learner in trainer.learners.items():
-        learner.greedy.load_state_dict(state[g])
-    return cfg, trainer.learners["robot"].greedy, trainer.final_sender
+    state = checkpoint.load(Path(run_dir) / "checkpoints" / "policy.pt", allow_unchecked=True)  # committed runs predate checksums
+    groups = ("robot", "sensors") if cfg.strategy.learn_sensors else ("robot",)
+    import torch
+
+    with torch.random.fork_rng(devices=[]):  # initialising the networks leaves the caller's generator as it was
+        policies = {g: greedy_policy(g, getattr(cfg, g), cfg.env, device, cfg.precision) for g in groups}
+    for g, policy in policies.items():
+        policy.load_state_dict(state[g])
+    b = cfg.budget
+    last = schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes)[-1]
+    strategy = strategy_of(cfg)
+    return cfg, policies["robot"], lambda seed: strategy.sender_for(last, policies, cfg, seed)
 
 
 def run(ec: EvaluateConfig) -> dict:
@@ -75,6 +86,12 @@ def run(ec: EvaluateConfig) -> dict:
     if not 0 <= ec.seed <= MAX_SEED:
         raise ValueError(f"seed={ec.seed!r} is invalid: must be an integer in [0, 2**63-1]")
     check_device(ec.device)
+    if ec.threads < 0:
+        raise ValueError(f"threads={ec.threads!r} is invalid: must be >= 0 (0 keeps torch's default)")
+    if ec.threads:
+        import torch
+
+        torch.set_num_threads(ec.threads)
     if ec.robot is not None and ec.robot not in ROBOTS:
         raise ValueError(f"robot={ec.robot!r} is invalid: must be one of {ROBOTS} (or omitted with run_dir)")
     if ec.run_dir:
@@ -111,6 +128,9 @@ def main(cfg) -> None:
     except (ValueError, CheckpointError) as e:
         print(f"error: {e}", file=sys.stderr)
         sys.exit(2)
+    except KeyboardInterrupt:  # Ctrl-C mid-evaluation: nothing was written (out= comes last)
+        print("interrupted: evaluation stopped by a signal; nothing written", file=sys.stderr)
+        sys.exit(130)
 
 
 if __name__ == "__main__":

@@ -43,14 +43,14 @@ class Strategy:
                              f"{self.name} takes strategy.sender in {self.senders}")
         clash("experiment", cfg.experiment, self.run_name(cfg.env.task))
 
-    def sender_for(self, phase, learners: dict, cfg, seed: int):
-        """The sensors' policy in `phase`: the learned sensors' greedy policy once they have
-        trained, else this strategy's predetermined sender."""
+    def sender_for(self, phase, policies: dict, cfg, seed: int):
+        """The sensors' policy in `phase`: the learned sensors' greedy policy (`policies["sensors"]`)
+        once they have trained, else this strategy's predetermined sender."""
         from .senders import make_sender
         from .senders.base import CommSlotsOnly
 
         if phase.sensors_from == "learned":
-            return CommSlotsOnly(learners["sensors"].greedy)
+            return CommSlotsOnly(policies["sensors"])
         s = cfg.strategy
         kwargs = {"p": s.aloha_p} if s.sender == "aloha" else {}
         return make_sender(s.sender, cfg.env, seed=seed, **kwargs)

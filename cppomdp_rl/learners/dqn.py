@@ -110,6 +110,23 @@ class NonFiniteLoss(RuntimeError):
     pass
 
 
+def greedy_policy(group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.device | str = "cpu",
+                  precision: str = "fp32") -> TensorDictSequential:
+    """The group's Q-network and greedy `QValueModule`, and nothing else: what evaluating a
+    trained policy needs (no optimizer, no replay buffer, no target network)."""
+    if group == "robot":
+        net = robot_qnet(cfg.network, 4, env_cfg.aoi_max, N=env_cfg.N, block=env_cfg.block, width=cfg.width)
+    else:
+        net = SensorQNet(cfg.network, env_cfg.n_sensors, env_cfg.sensor_actions, env_cfg.aoi_max,
+                         share_params=cfg.share_params, N=env_cfg.N, block=env_cfg.block, width=cfg.width)
+    net.set_precision(precision)
+    keys = {k: (group, k) for k in ("observation", "action", "action_value", "chosen_action_value")}
+    qnet = TensorDictModule(net, in_keys=[keys["observation"]], out_keys=[keys["action_value"]]).to(device)
+    qvalue = QValueModule(action_space="categorical", action_value_key=keys["action_value"],
+                          out_keys=[keys["action"], keys["action_value"], keys["chosen_action_value"]])
+    return TensorDictSequential(qnet, qvalue)
+
+
 class DQNLearner:
     """The learning machinery of one group; `explore` acts ε-greedily, `greedy` acts greedily."""
 
@@ -134,23 +151,9 @@ class DQNLearner:
         self._build()
 
     # ------------------------------------------------------------------ construction
-    def _net(self) -> torch.nn.Module:
-        c, e = self.cfg, self.env_cfg
-        if self.group == "robot":
-            net = robot_qnet(c.network, 4, e.aoi_max, N=e.N, block=e.block, width=c.width)
-        else:
-            net = SensorQNet(c.network, e.n_sensors, self.n_actions, e.aoi_max, share_params=c.share_params,
-                             N=e.N, block=e.block, width=c.width)
-        return net.set_precision(self.precision)
-
     def _build(self):
         c, k = self.cfg, self.keys
-        qnet = TensorDictModule(self._net(), in_keys=[k["observation"]], out_keys=[k["action_value"]]).to(self.device)
-        qvalue = QValueModule(
-            action_space="categorical", action_value_key=k["action_value"],
-            out_keys=[k["action"], k["action_value"], k["chosen_action_value"]],
-        )
-        self.greedy = TensorDictSequential(qnet, qvalue)
+        self.greedy = greedy_policy(self.group, c, self.env_cfg, self.device, self.precision)
         anneal_never = 1  # ε is set from the phase's progress by `set_progress`, not stepped
         self.egreedy = EGreedyModule(self.spec, eps_init=float(c.eps_init), eps_end=float(c.eps_end),
                                      annealing_num_steps=anneal_never, action_key=k["action"], device=self.device)
@@ -281,4 +284,4 @@ class DQNLearner:
         return self.greedy.state_dict()
 
 
-__all__ = ["DQNConfig", "DQNLearner", "NonFiniteLoss", "WeightedCategorical"]
+__all__ = ["DQNConfig", "DQNLearner", "greedy_policy", "NonFiniteLoss", "WeightedCategorical"]

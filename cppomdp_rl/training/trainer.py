@@ -106,7 +106,7 @@ class Trainer:
 
     # ------------------------------------------------------------------ policies
     def sender_for(self, phase: Phase, seed: int):
-        return self.strategy.sender_for(phase, self.learners, self.cfg, seed)
+        return self.strategy.sender_for(phase, {g: l.greedy for g, l in self.learners.items()}, self.cfg, seed)
 
     def final_sender(self, seed: int):
         last = self.phases[-1]

@@ -19,10 +19,12 @@ env:
 
 hydra:
   output_subdir: null     # the run writes its own validated config.yaml
+  # ${run_id:} (cppomdp_rl/config.py): a random suffix, so that runs started in the same second get
+  # folders of their own; a run refuses a folder that holds files (only resume= writes there).
   run:
-    dir: outputs/${experiment}/${now:%Y-%m-%d_%H-%M-%S}
+    dir: outputs/${experiment}/${now:%Y-%m-%d_%H-%M-%S}_${run_id:}
   sweep:
-    dir: multirun/${experiment}/${now:%Y-%m-%d_%H-%M-%S}
+    dir: multirun/${experiment}/${now:%Y-%m-%d_%H-%M-%S}_${run_id:}
     subdir: ${hydra.job.num}
   job:
     chdir: false

@@ -15,40 +15,54 @@ register_configs()
 
 
 def _drop_if_empty(path: Path) -> None:
-    """Hydra creates its run directory before the job starts; a run that wrote nothing there (a
-    rejected config, or `resume=` writing into the resumed directory) should not leave it behind."""
-    try:
-        path.rmdir()  # only ever removes an empty directory
-    except OSError:
-        pass
+    """Hydra creates its run directory and the parents it lacks (outputs/<experiment>/) before the
+    job starts; a run that wrote nothing there (a rejected config, or `resume=` writing into the
+    resumed directory) removes them again while empty, up to the working directory."""
+    path, top = path.resolve(), Path.cwd().resolve()
+    for d in [path, *path.parents] if top in path.parents else [path]:
+        if d == top:
+            break
+        try:
+            d.rmdir()  # only ever removes an empty directory
+        except OSError:
+            break
+
+
+def _interrupted(message: str, run_dir: Path) -> None:
+    hint = (f"\nresume with: python -m cppomdp_rl resume={run_dir}"
+            if (run_dir / "checkpoints" / "last.pt").is_file() else "")
+    print(f"interrupted: {message}{hint}", file=sys.stderr)
+    sys.exit(130)
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
 def main(cfg: DictConfig) -> float:
     from .learners.dqn import NonFiniteLoss
     from .training.checkpoint import CheckpointError
-    from .training.run import run_experiment
+    from .training.run import check_resume_overrides, run_experiment
     from .training.trainer import Interrupted
 
-    run_dir = Path(HydraConfig.get().runtime.output_dir)
+    hydra_dir = Path(HydraConfig.get().runtime.output_dir)
+    out = hydra_dir
     try:
         train_cfg = to_dataclass(cfg)  # range checks: before anything is written
-        result = run_experiment(train_cfg, run_dir)
+        if train_cfg.resume:
+            check_resume_overrides(HydraConfig.get().overrides.task)
+            out = Path(train_cfg.resume)
+            _drop_if_empty(hydra_dir)  # a resume writes into its own run's folder
+        result = run_experiment(train_cfg, out)
     except (ValueError, CheckpointError) as e:
-        _drop_if_empty(run_dir)
+        _drop_if_empty(hydra_dir)
         print(f"error: {e}", file=sys.stderr)
         sys.exit(2)
     except NonFiniteLoss as e:
         print(f"error: training diverged: {e}. The last good checkpoint is kept.", file=sys.stderr)
         sys.exit(1)
     except Interrupted as e:
-        where = Path(train_cfg.resume or run_dir)
-        hint = f"\nresume with: python -m cppomdp_rl resume={where}" if (where / "checkpoints" / "last.pt").is_file() else ""
-        print(f"interrupted: {e}{hint}", file=sys.stderr)
-        sys.exit(130)
-    out = Path(train_cfg.resume or run_dir)
-    if train_cfg.resume:
-        _drop_if_empty(run_dir)
+        _interrupted(str(e), out)
+    except KeyboardInterrupt:  # outside training (the evaluation, say): training handles its own signals
+        _drop_if_empty(hydra_dir)
+        _interrupted("stopped by a signal outside training; results.json is not written", out)
     ev = result["evaluation"]
     print(f"\n{result['experiment']}: N_step median {ev['n_step_p50']:.0f} (mean {ev['n_step_mean']:.1f}), "
           f"success {ev['success_rate']:.1%}; oracle planner median {result['oracle_planner']['n_step_p50']:.0f}")

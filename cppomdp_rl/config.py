@@ -9,6 +9,7 @@ learner/ and experiment/.
 from __future__ import annotations
 
 import re
+import secrets
 from dataclasses import dataclass, field, fields
 from typing import Optional
 
@@ -81,6 +82,10 @@ class TrainConfig:
 def register_configs() -> None:
     cs = ConfigStore.instance()
     cs.store(name="train_schema", node=TrainConfig)
+    # ${run_id:} ends conf/config.yaml's run and sweep folders: runs started in the same second get
+    # folders of their own. Cached per config, as ${now:} is: a sweep's jobs share their sweep folder.
+    if not OmegaConf.has_resolver("run_id"):
+        OmegaConf.register_new_resolver("run_id", lambda: secrets.token_hex(3), use_cache=True)
 
 
 def to_dataclass(cfg) -> TrainConfig:

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import fcntl
 import json
+import os
 import platform
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +20,7 @@ from .evaluation import evaluate
 from .trainer import Trainer, curve
 
 CONFIG_FILE = "config.yaml"
+RESUME_OVERRIDES = ("threads", "progress")  # cannot change what a run computes: a resume may set them
 
 
 def load_run_config(run_dir: Path) -> TrainConfig:
@@ -27,32 +31,79 @@ def load_run_config(run_dir: Path) -> TrainConfig:
     return validate(OmegaConf.to_object(OmegaConf.merge(schema, OmegaConf.load(path))))
 
 
+def check_resume_overrides(overrides: list[str]) -> None:
+    """A ValueError naming the first command-line override given with resume= that is not in
+    RESUME_OVERRIDES: a resumed run keeps the config it started with, not a silently dropped one."""
+    for o in overrides:
+        key = o.lstrip("+~").split("=", 1)[0]
+        if key not in ("resume", *RESUME_OVERRIDES):
+            raise ValueError(f"{o} is invalid with resume=: a resumed run keeps its own {CONFIG_FILE}; only "
+                             f"{' and '.join(RESUME_OVERRIDES)} may be given")
+
+
+@contextmanager
+def own_folder(run_dir: Path, fresh: bool):
+    """Holds `run_dir` for this process while the run writes there: one run, one folder.
+
+    The lock is a flock on the directory, which the kernel drops when the process ends, even by
+    kill -9. A fresh run also needs the folder empty: one that holds files is another run's (or
+    what is left of it), and only resume= may write there; a resume first removes the temp files
+    a killed writer left."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    fd = os.open(run_dir, os.O_RDONLY)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise ValueError(f"run directory {str(run_dir)!r} is in use by another running process") from None
+        held = sorted(p.name for p in run_dir.iterdir())
+        if fresh and held:
+            raise ValueError(f"run directory {str(run_dir)!r} already holds {', '.join(held)}: a run writes only into "
+                             f"a folder of its own (resume={run_dir} continues the run there)")
+        if not fresh:
+            checkpoint.remove_stale_temps(run_dir)
+        yield
+    finally:
+        os.close(fd)
+
+
+def write_text(path: Path, text: str) -> None:
+    checkpoint.write_atomic(path, lambda f: f.write(text.encode()))
+
+
 def save_policies(trainer: Trainer, path: Path) -> None:
     checkpoint.save(path, {"format": 1, **{g: l.policy_state_dict() for g, l in trainer.learners.items()}})
 
 
 def run_experiment(cfg: TrainConfig, run_dir: Path) -> dict:
-    run_dir = Path(run_dir)
-    if cfg.resume:
+    """Trains, evaluates and writes the run into `run_dir`, a folder of its own. With cfg.resume, the
+    run in that folder goes on instead, with its own config.yaml; of `cfg`, only the keys in
+    RESUME_OVERRIDES are used."""
+    cfg, resume = validate(cfg), bool(cfg.resume)  # a TrainConfig built in code has not met `to_dataclass`
+    if resume:
         run_dir = Path(cfg.resume)
         saved = load_run_config(run_dir)  # validated before anything is written
-        state = checkpoint.load(run_dir / "checkpoints" / "last.pt")
+        for key in RESUME_OVERRIDES:
+            setattr(saved, key, getattr(cfg, key))
         cfg = saved
-    else:
-        cfg, state = validate(cfg), None  # a TrainConfig built in code has not met `to_dataclass`
+    run_dir = Path(run_dir)
+    with own_folder(run_dir, fresh=not resume):
+        return train_and_evaluate(cfg, run_dir, resume)
+
+
+def train_and_evaluate(cfg: TrainConfig, run_dir: Path, resume: bool) -> dict:
+    last = run_dir / "checkpoints" / "last.pt"
+    state = checkpoint.load(last) if resume else None
     if cfg.threads:
         torch.set_num_threads(cfg.threads)
-    run_dir.mkdir(parents=True, exist_ok=True)
     if state is None:
-        (run_dir / CONFIG_FILE).write_text(OmegaConf.to_yaml(OmegaConf.structured(cfg)))
+        write_text(run_dir / CONFIG_FILE, OmegaConf.to_yaml(OmegaConf.structured(cfg)))
     trainer = Trainer(cfg, run_dir)
     if state is not None:
-        trainer.load(state)
+        trainer.load(state, last)  # checks that it is this run's checkpoint, before anything is written
         print(f"resuming {run_dir} at phase {trainer.phase_index + 1}/{len(trainer.phases)}, "
               f"episode {trainer.phase_episodes}")
-    t0 = time.perf_counter()
     trainer.run()
-    train_wall = time.perf_counter() - t0
     save_policies(trainer, run_dir / "checkpoints" / "policy.pt")
 
     b = cfg.budget
@@ -68,15 +119,16 @@ def run_experiment(cfg: TrainConfig, run_dir: Path) -> dict:
     result = {
         "experiment": cfg.experiment, "scenario": cfg.env.task, "strategy": cfg.strategy.name, "seed": cfg.seed,
         "config": OmegaConf.to_container(OmegaConf.structured(cfg)),
-        "phases": trainer.records, "train_wall_s": train_wall, "eval_wall_s": eval_wall,
+        "phases": trainer.records, "train_wall_s": trainer.train_wall_s, "eval_wall_s": eval_wall,
         "machine": {"platform": platform.platform(), "torch": torch.__version__, "threads": torch.get_num_threads(),
                     "device": cfg.device},
         "evaluation": {k: v for k, v in learned.items() if k != "n_step_all"},
         "oracle_planner": {k: v for k, v in planner.items() if not k.startswith("heatmap") and k != "n_step_all"},
     }
-    (run_dir / "results.json").write_text(json.dumps(result, indent=1))
-    np.save(run_dir / "n_step_test.npy", np.asarray(learned["n_step_all"], dtype=np.int16))
+    n_step = np.asarray(learned["n_step_all"], dtype=np.int16)
+    checkpoint.write_atomic(run_dir / "n_step_test.npy", lambda f: np.save(f, n_step))
     write_outputs(cfg, trainer, learned, planner, run_dir)
+    write_text(run_dir / "results.json", json.dumps(result, indent=1))  # last: it marks the run finished
     return result
 
 
@@ -91,6 +143,9 @@ def write_outputs(cfg: TrainConfig, trainer: Trainer, learned: dict, planner: di
     name = f"{cfg.strategy.name.upper()} · {cfg.env.task}"
     curves = [(p.tag, curve(trainer.curves[p.index], max(50, len(trainer.curves[p.index]) // 40)))
               for p in trainer.phases]
+    # Every training episode's N_step by phase, for curves pooled over seeds (experiments/reproduce.py).
+    np.savez_compressed(run_dir / "training_curves.npz",
+                        **{p.tag: np.asarray(trainer.curves[p.index], dtype=np.int16) for p in trainer.phases})
     if cfg.figures:
         fig_dir = run_dir / "figures"
         fig_dir.mkdir(exist_ok=True)
@@ -107,9 +162,15 @@ def write_outputs(cfg: TrainConfig, trainer: Trainer, learned: dict, planner: di
         import matplotlib.pyplot as plt
 
         plt.close("all")
+        from ..render import video
+
+        seed = (cfg.seed + 1_000_003) % (2**31)  # the test seed: one test episode on one grid
+        frames = video(cfg.env, trainer.learners["robot"].greedy, trainer.final_sender(seed), seed,
+                       device=cfg.device, backend=cfg.env_backend)
+        lg.experiment.add_video("eval/episode", frames, global_step=0, fps=4)  # a GIF (moviepy)
     metrics = {f"hparam/{k}": v for k, v in learned.items() if isinstance(v, float)}
     lg.experiment.add_hparams(trainer.hparams(), metrics, run_name="hparams")
     lg.experiment.flush()
 
 
-__all__ = ["run_experiment", "load_run_config"]
+__all__ = ["run_experiment", "load_run_config", "check_resume_overrides", "RESUME_OVERRIDES"]

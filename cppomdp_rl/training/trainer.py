@@ -8,6 +8,8 @@ chunk boundary — networks, optimizers, ε, replay buffers, torch's RNG, counte
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import signal
 import time
@@ -28,7 +30,11 @@ from ..strategies import strategy_of
 from . import checkpoint
 from .rounds import Phase, schedule
 
-FORMAT = 1
+FORMAT = 2  # 2: the run's identity, the training time so far and a checksum (checkpoint.py)
+# The config keys that cannot change the training trajectory: left out of the run's identity, so
+# that a resume may run with other threads or progress bar, or a config.yaml's evaluation size edited.
+FREE_KEYS = ("resume", "progress", "threads", "figures", "env_backend", "budget.n_test", "budget.planner_n_test",
+             "budget.eval_envs")
 
 
 class Interrupted(RuntimeError):
@@ -54,6 +60,36 @@ class ResumableTensorboardLogger(TensorboardLogger):
         return SummaryWriter(log_dir=os.path.join(self.log_dir, self.exp_name), purge_step=self.purge_step)
 
 
+def run_identity(cfg: TrainConfig) -> dict:
+    """What a checkpoint must match to be resumed: experiment, strategy and a hash of every config
+    key that fixes the trajectory (a checkpoint copied from another run, or an edited config.yaml)."""
+    fixed = {k: v for k, v in flat_dict(cfg).items() if k not in FREE_KEYS}
+    config = hashlib.sha256(json.dumps(fixed, sort_keys=True, default=str).encode()).hexdigest()
+    return {"experiment": cfg.experiment, "strategy": cfg.strategy.name, "config_sha256": config}
+
+
+def check_identity(state: dict, cfg: TrainConfig, path: Path) -> None:
+    """A CheckpointError unless the checkpoint at `path` was written by the run `cfg` describes."""
+    if state.get("format") != FORMAT:
+        raise checkpoint.CheckpointError(
+            f"checkpoint {path} has format {state.get('format')!r}, expected {FORMAT}: it was written by an older "
+            "version without its run's identity, so it cannot be checked against this run; start the run afresh")
+    got, want = state["identity"], run_identity(cfg)
+    wrong = [f"{k} {got.get(k)!r} (this run: {v!r})" for k, v in want.items() if got.get(k) != v]
+    if wrong:
+        raise checkpoint.CheckpointError(f"checkpoint {path} belongs to another run: {', '.join(wrong)}; "
+                                         "resume= continues only the run that wrote it, with its own config.yaml")
+
+
+def zero_unfilled(learner: DQNLearner) -> None:
+    """The replay storage is allocated with torch.empty: its rows past len(buffer) (never written, or
+    left by a phase whose buffer was emptied) hold whatever memory held. Zeroed before a checkpoint,
+    so identical runs write identical buffers; sampling reads only the first len(buffer) rows."""
+    storage = learner.buffer.storage
+    if storage.initialized and len(storage) < storage.max_size:
+        storage._storage[len(storage):].zero_()
+
+
 def chunk_seed(seed: int, phase: int, chunk: int) -> int:
     return (seed * 1_000_003 + phase * 10_007 + chunk) % (2**31)
 
@@ -76,11 +112,18 @@ class Trainer:
         self.curves: dict[int, list[int]] = {p.index: [] for p in self.phases}  # N_step of finished episodes
         self.stop_requested = False
         self.logger: ResumableTensorboardLogger | None = None
+        # Training time of the work kept so far, across resumes; a stopped run's dropped partial
+        # chunk is not in it (it is trained again).
+        self.train_wall_s, self._clock = 0.0, None
 
     # ------------------------------------------------------------------ state
     def state(self) -> dict:
+        for learner in self.learners.values():
+            zero_unfilled(learner)
         return {
             "format": FORMAT,
+            "identity": run_identity(self.cfg),
+            "train_wall_s": self.train_wall_s,
             "phase_index": self.phase_index,
             "phase_episodes": self.phase_episodes,
             "learners": {g: l.state_dict(with_buffer=True) for g, l in self.learners.items()},
@@ -89,9 +132,9 @@ class Trainer:
             "curves": {str(i): torch.tensor(v, dtype=torch.int16) for i, v in self.curves.items()},
         }
 
-    def load(self, state: dict) -> None:
-        if state.get("format") != FORMAT:
-            raise checkpoint.CheckpointError(f"checkpoint format {state.get('format')!r}, expected {FORMAT}")
+    def load(self, state: dict, path: Path | None = None) -> None:
+        check_identity(state, self.cfg, path or self.ckpt_dir / "last.pt")
+        self.train_wall_s = state["train_wall_s"]
         self.phase_index, self.phase_episodes = state["phase_index"], state["phase_episodes"]
         for g, l in self.learners.items():
             l.load_state_dict(state["learners"][g])
@@ -100,9 +143,16 @@ class Trainer:
         self.curves = {int(i): v.tolist() for i, v in state["curves"].items()}
 
     def save(self) -> Path:
+        self._tick()
         path = self.ckpt_dir / "last.pt"
         checkpoint.save(path, self.state())
         return path
+
+    def _tick(self) -> None:
+        """Adds the time since the last tick to `train_wall_s`."""
+        now = time.perf_counter()
+        self.train_wall_s += now - self._clock
+        self._clock = now
 
     # ------------------------------------------------------------------ policies
     def sender_for(self, phase: Phase, seed: int):
@@ -125,11 +175,13 @@ class Trainer:
 
         for s in previous:
             signal.signal(s, request_stop)
+        self._clock = time.perf_counter()
         try:
             while self.phase_index < len(self.phases):
                 self.run_phase(self.phases[self.phase_index])
                 self.phase_index, self.phase_episodes = self.phase_index + 1, 0
                 self.save()
+            self._tick()
         finally:
             for s, h in previous.items():
                 signal.signal(s, h)

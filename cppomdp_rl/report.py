@@ -34,17 +34,27 @@ def collect(root: Path) -> tuple[list[dict], list[str]]:
         raise ValueError(f"no results.json under {str(root)!r}: is it a multirun directory of finished runs?")
     rows, configs = [], []
     for path in runs:
-        r = json.loads(path.read_text())
-        cfg = flatten(r["config"])
+        row, cfg = read_run(path)
+        rows.append(row)
         configs.append(cfg)
-        rows.append({"run_dir": str(path.parent), "experiment": r["experiment"], "seed": r["seed"],
-                     "train_wall_s": round(r["train_wall_s"], 1), **{m: r["evaluation"][m] for m in METRICS},
-                     "oracle_planner_n_step_p50": r["oracle_planner"]["n_step_p50"]})
     ignore = {"resume", "progress", "figures"}
     swept = sorted(k for k in configs[0] if k not in ignore and len({json.dumps(c.get(k)) for c in configs}) > 1)
     for row, cfg in zip(rows, configs):
         row.update({k: cfg.get(k) for k in swept})
     return rows, swept
+
+
+def read_run(path: Path) -> tuple[dict, dict]:
+    """(report row, flattened config) of one results.json; a ValueError naming the file if it is not
+    a finished run's (truncated, or written by something else)."""
+    try:
+        r = json.loads(path.read_text())
+        row = {"run_dir": str(path.parent), "experiment": r["experiment"], "seed": r["seed"],
+               "train_wall_s": round(r["train_wall_s"], 1), **{m: r["evaluation"][m] for m in METRICS},
+               "oracle_planner_n_step_p50": r["oracle_planner"]["n_step_p50"]}
+        return row, flatten(r["config"])
+    except (ValueError, KeyError, TypeError) as e:  # JSONDecodeError and UnicodeDecodeError are ValueErrors
+        raise ValueError(f"{path} is not a finished run's results.json ({type(e).__name__}: {e})") from e
 
 
 def plot(rows: list[dict], swept: list[str], path: Path) -> None:

@@ -1,13 +1,12 @@
 """Greedy evaluation over N episodes: N_step distribution, success, channel use, heatmaps.
 
-Each of the `num_envs` grids plays the same number of episodes and then stays frozen, so short
+Each of the `num_envs` grids plays a quota of episodes fixed before play (N split as evenly as
+possible: N // num_envs, one more on the first N % num_envs grids) and then stays frozen, so short
 episodes are not over-represented (stopping at the first N finished episodes would bias N_step
-down) and the heatmaps count exactly the evaluated episodes.
+down), exactly N episodes are played, and the heatmaps count exactly the evaluated episodes.
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 import torch
@@ -46,8 +45,9 @@ def evaluate(
     """`robot` is a policy module or a planner's name, "oracle" or "belief" (planners need the env
     they plan in, so they are built here)."""
     num_envs = max(1, min(num_envs, n_episodes))
-    quota = math.ceil(n_episodes / num_envs)
     env = CPPOMDPEnv(env_cfg, num_envs=num_envs, device=device, seed=seed, record_heatmaps=True, backend=backend)
+    extra = torch.arange(num_envs, device=env.device) < n_episodes % num_envs
+    quota = n_episodes // num_envs + extra.long()
     if isinstance(robot, str):
         from ..planners import PLANNERS
 

@@ -1,0 +1,87 @@
+"""Evaluation and reporting at their edges: Ctrl-C during an evaluation exits 130 with a message,
+not a traceback; `n_test` episodes are exactly what is played; a broken results.json is named.
+
+Before: SIGINT during evaluation gave a raw traceback (training run and evaluate CLI), evaluate
+n_test=10 on 8 grids played 16 episodes, and one truncated results.json aborted `report` with a
+JSONDecodeError that did not say which file.
+"""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import time
+
+import pytest
+from _pipeline import PYTHON, cli_env
+from omegaconf import OmegaConf
+
+from cppomdp_rl import report
+from cppomdp_rl.envs import EnvConfig
+from cppomdp_rl.senders import make_sender
+from cppomdp_rl.training.evaluation import evaluate
+
+
+def default_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_DFL)  # a background test runner may hand SIG_IGN down
+
+
+def test_sigint_during_a_runs_evaluation_exits_130_without_a_traceback(tmp_path):
+    run_dir = tmp_path / "run"
+    policy = run_dir / "checkpoints" / "policy.pt"  # written just before the evaluation starts
+    proc = subprocess.Popen([PYTHON, "-m", "cppomdp_rl", "+experiment=oc_debris", "budget=smoke", "progress=false",
+                             "threads=1", "budget.robot_episodes=8", "budget.n_test=1000000", "budget.eval_envs=64",
+                             f"hydra.run.dir={run_dir}"], cwd=tmp_path, env=cli_env(), text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=default_sigint)
+    try:
+        deadline = time.monotonic() + 300
+        while not policy.exists() and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert policy.exists(), "training did not finish"
+        time.sleep(1.0)
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 130, err[-3000:]
+    assert "interrupted: stopped by a signal outside training; results.json is not written" in err, err[-3000:]
+    assert f"resume with: python -m cppomdp_rl resume={run_dir}" in err
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err, err[-3000:]
+    assert not (run_dir / "results.json").exists()
+
+
+def test_sigint_during_the_evaluate_cli_exits_130_without_a_traceback(tmp_path, monkeypatch, capsys):
+    from cppomdp_rl import evaluate as evaluate_cli
+    from cppomdp_rl.training import evaluation
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt  # what Ctrl-C raises mid-evaluation
+
+    monkeypatch.setattr(evaluation, "evaluate", interrupted)
+    cfg = OmegaConf.structured(evaluate_cli.EvaluateConfig(robot="random", n_test=4, out=str(tmp_path / "eval.json")))
+    with pytest.raises((SystemExit, KeyboardInterrupt)) as e:
+        evaluate_cli.main(cfg)  # hydra.main passes a given config straight to the function
+    assert e.type is SystemExit and e.value.code == 130
+    assert "interrupted: evaluation stopped by a signal; nothing written" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("n_test,num_envs", [(10, 8), (17, 8), (3, 500), (16, 8)])
+def test_evaluate_plays_exactly_n_test_episodes(n_test, num_envs):
+    cfg = EnvConfig(task="muling", channel="centralized")
+    res = evaluate(cfg, "oracle", make_sender("closest", cfg), n_test, num_envs, seed=1)
+    assert res["episodes"] == len(res["n_step_all"]) == n_test
+
+
+@pytest.mark.parametrize("content", ['{"experiment": "oc_muling", "seed": 0, "eval', "", "[1, 2]", '{"seed": 0}'],
+                         ids=["truncated", "empty", "not_an_object", "missing_keys"])
+def test_report_names_a_broken_results_json(content, tmp_path, capsys):
+    path = tmp_path / "sweep" / "3" / "results.json"
+    path.parent.mkdir(parents=True)
+    path.write_text(content)
+    assert report.main([str(tmp_path / "sweep")]) == 2
+    err = capsys.readouterr().err
+    assert f"error: {path} is not a finished run's results.json" in err, err
+    assert not (tmp_path / "sweep" / "report.csv").exists()

@@ -50,6 +50,31 @@ def cli(*args: str, cwd: Path, module: str = "cppomdp_rl", timeout: float = 300)
                           timeout=timeout)
 
 
+def interrupt_when(path: Path, *args: str, cwd: Path, delay: float = 0.0, timeout: float = 300):
+    """Run `python -m cppomdp_rl <args>`, send it SIGINT `delay` s after `path` appears; (rc, stdout, stderr)."""
+    import signal
+    import time
+
+    def default_sigint():
+        signal.signal(signal.SIGINT, signal.SIG_DFL)  # a background test runner may hand SIG_IGN down
+
+    proc = subprocess.Popen([PYTHON, "-m", "cppomdp_rl", *args], cwd=cwd, env=cli_env(), text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=default_sigint)
+    try:
+        deadline = time.monotonic() + timeout
+        while not path.exists() and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert path.exists(), f"{path} did not appear"
+        time.sleep(delay)
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return proc.returncode, out, err
+
+
 def tree_digest(root: Path) -> dict[str, str]:
     """relative path → sha256 of every file below `root` (to check that nothing was touched)."""
     root = Path(root)

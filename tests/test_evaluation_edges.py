@@ -8,12 +8,8 @@ JSONDecodeError that did not say which file.
 
 from __future__ import annotations
 
-import signal
-import subprocess
-import time
-
 import pytest
-from _pipeline import PYTHON, cli_env
+from _pipeline import interrupt_when
 from omegaconf import OmegaConf
 
 from cppomdp_rl import report
@@ -22,30 +18,13 @@ from cppomdp_rl.senders import make_sender
 from cppomdp_rl.training.evaluation import evaluate
 
 
-def default_sigint():
-    signal.signal(signal.SIGINT, signal.SIG_DFL)  # a background test runner may hand SIG_IGN down
-
-
 def test_sigint_during_a_runs_evaluation_exits_130_without_a_traceback(tmp_path):
     run_dir = tmp_path / "run"
     policy = run_dir / "checkpoints" / "policy.pt"  # written just before the evaluation starts
-    proc = subprocess.Popen([PYTHON, "-m", "cppomdp_rl", "+experiment=oc_debris", "budget=smoke", "progress=false",
-                             "threads=1", "budget.robot_episodes=8", "budget.n_test=1000000", "budget.eval_envs=64",
-                             f"hydra.run.dir={run_dir}"], cwd=tmp_path, env=cli_env(), text=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=default_sigint)
-    try:
-        deadline = time.monotonic() + 300
-        while not policy.exists() and proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.05)
-        assert policy.exists(), "training did not finish"
-        time.sleep(1.0)
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 130, err[-3000:]
+    rc, out, err = interrupt_when(policy, "+experiment=oc_debris", "budget=smoke", "progress=false", "threads=1",
+                                  "budget.robot_episodes=8", "budget.n_test=1000000", "budget.eval_envs=64",
+                                  f"hydra.run.dir={run_dir}", cwd=tmp_path, delay=1.0)
+    assert rc == 130, err[-3000:]
     assert "interrupted: stopped by a signal outside training; results.json is not written" in err, err[-3000:]
     assert f"resume with: python -m cppomdp_rl resume={run_dir}" in err
     assert "Traceback" not in err and "KeyboardInterrupt" not in err, err[-3000:]

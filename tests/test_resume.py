@@ -8,11 +8,9 @@ import json
 import os
 import shutil
 import signal
-import subprocess
-import time
 
 import pytest
-from _pipeline import PYTHON, assert_same_weights, cli, cli_env, files_in, policy_weights, smoke_cfg, tree_digest
+from _pipeline import assert_same_weights, cli, files_in, interrupt_when, policy_weights, smoke_cfg, tree_digest
 
 from cppomdp_rl.training import checkpoint
 from cppomdp_rl.training.run import run_experiment
@@ -125,21 +123,9 @@ def test_sigint_then_cli_resume_matches_uninterrupted(tmp_path, smoke_run):
     ref_dir, ref = smoke_run(EXPERIMENT)
     run_dir = tmp_path / "run"
     last = run_dir / "checkpoints" / "last.pt"
-    proc = subprocess.Popen([PYTHON, "-m", "cppomdp_rl", f"+experiment={EXPERIMENT}", "budget=smoke", "progress=false",
-                             f"hydra.run.dir={run_dir}"], cwd=tmp_path, env=cli_env(), text=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    try:
-        deadline = time.monotonic() + 120
-        while not last.exists() and proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.02)
-        assert last.exists(), "no checkpoint appeared"
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-    assert proc.returncode == 130, err[-3000:]
+    rc, out, err = interrupt_when(last, f"+experiment={EXPERIMENT}", "budget=smoke", "progress=false",
+                                  f"hydra.run.dir={run_dir}", cwd=tmp_path)
+    assert rc == 130, err[-3000:]
     assert "interrupted: stopped by a signal" in err
     assert f"resume with: python -m cppomdp_rl resume={run_dir}" in err
     assert not (run_dir / "results.json").exists() and not (run_dir / "checkpoints" / "policy.pt").exists()

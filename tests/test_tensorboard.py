@@ -12,6 +12,8 @@ import urllib.parse
 import urllib.request
 from pathlib import Path
 
+import imageio.v3 as iio
+
 from _pipeline import PYTHON, cli_env
 
 TENSORBOARD = Path(PYTHON).parent / "tensorboard"
@@ -72,6 +74,16 @@ def test_tensorboard_serves_the_phase_scalars(smoke_run, tmp_path):
         assert steps == sorted(steps) and steps[0] < steps[-1]
         eps = [p[2] for p in values["r1_robot/epsilon"]]
         assert eps[0] > eps[-1], "epsilon did not anneal over the phase"
+        # One rendered test episode, served by the images dashboard as an animated GIF.
+        images = get_json(f"{base}/data/plugin/images/tags")
+        assert "eval/episode" in images.get(run, {}), f"no video; images of {run!r}: {images.get(run)}"
+        q = urllib.parse.urlencode({"tag": "eval/episode", "run": run, "sample": 0})
+        (entry,) = get_json(f"{base}/data/plugin/images/images?{q}")
+        with urllib.request.urlopen(f"{base}/data/plugin/images/individualImage?{entry['query']}", timeout=10) as r:
+            gif = r.read()
+        frames = iio.imread(gif, index=None, extension=".gif")
+        K = result["config"]["env"]["K"]
+        assert gif[:6] == b"GIF89a" and 2 <= len(frames) <= K + 1 and frames.shape[-1] == 3
     finally:
         server.terminate()
         try:

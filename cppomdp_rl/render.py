@@ -1,0 +1,417 @@
+"""Render episodes as GIF or MP4: what the world was, what the robot believed, what the channel did.
+
+    python -m cppomdp_rl.render run_dir=experiments/results/runs/cjcc_debris_s0 episodes=2 out=episode.gif
+    python -m cppomdp_rl.render robot=oracle sender=closest env.task=muling seed=3 out=muling.mp4
+    python -m cppomdp_rl.render robot=random sender=aloha env.channel=distributed out=aloha.gif
+
+With run_dir, the run's saved policies (checkpoints/policy.pt) act greedily with the sender of its
+last phase, on the run's own env config (`robot=oracle|belief|random` swaps the robot, as in
+`cppomdp_rl.evaluate`); without it, `robot` (default oracle) plays with the heuristic `sender` on
+`env.*`. One grid plays `skip` + `episodes` episodes one after another from `seed`, exactly as
+`python -m cppomdp_rl.evaluate ... n_test=<skip + episodes> num_envs=1 seed=<seed>` plays them, and
+the last `episodes` are written, each to its own file: out=episode.gif gives episode_0.gif,
+episode_1.gif, ... (episode_<skip>.gif first with skip).
+
+A frame is one slot k = 0 … N_step (N_step + 1 frames: the initial state, then one per slot), in
+three panels:
+
+- **true map** M_k: free cells white, walls brown, targets orange, the vessel's cell green, the
+  robot a blue disc;
+- **belief** M̂_k in the same colours, darkened by its age of information (fresh: full colour;
+  AoI at its cap: 60 % darker); cells never seen are a grey checkerboard;
+- **channel**: the outcome of the last communication slot (sent at slot j, seen from slot j + 1
+  on): the delivered block filled purple (and outlined purple on both maps), naming the sensor
+  (CJCC's one sensor, or DJCC's buoy g, which owns block g); on a collision every buoy that
+  transmitted is filled red with a cross (dashed red outlines on the maps) and nothing is
+  delivered;
+
+with "slot k / N_step" above them.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Optional
+
+import hydra
+import numpy as np
+import torch
+from hydra.core.config_store import ConfigStore
+from omegaconf import OmegaConf
+
+from .envs import CPPOMDPEnv, EnvConfig
+from .envs.grid import FREE, OBSTACLE, TARGET, UNKNOWN
+
+FORMATS = (".gif", ".mp4")
+
+# RGB in [0, 1]; the tests read these colours back from decoded frames.
+COLOURS = {
+    "free": (1.0, 1.0, 1.0),
+    "wall": (0.55, 0.33, 0.16),
+    "target": (1.0, 0.6, 0.0),
+    "vessel": (0.0, 0.62, 0.3),
+    "robot": (0.1, 0.3, 0.9),
+    "unknown": (0.7, 0.7, 0.7),
+    "unknown_alt": (0.84, 0.84, 0.84),
+    "delivered": (0.6, 0.1, 0.8),
+    "collision": (0.9, 0.0, 0.0),
+}
+CODE_COLOUR = {FREE: "free", OBSTACLE: "wall", TARGET: "target", UNKNOWN: "unknown"}
+AOI_SHADE = 0.6  # a belief cell at the AoI cap is this much darker than a fresh one
+SUB = 4  # image pixels per cell side in the map images (the checkerboard of unknown cells)
+
+# Figure layout (fractions of the figure): three square panels side by side, the title above.
+FIG_INCHES = (9.6, 3.6)  # at dpi 80: 768 x 288 pixels (multiples of 16, as video codecs want)
+PANELS = {"true": (0.02, 0.04, 0.30, 0.80), "belief": (0.35, 0.04, 0.30, 0.80),
+          "channel": (0.68, 0.04, 0.30, 0.80)}
+
+
+@dataclass
+class RenderConfig:
+    run_dir: Optional[str] = None
+    # "random", "oracle" or "belief"; omitted: the run's learned robot with run_dir, the oracle
+    # planner without (as in cppomdp_rl.evaluate).
+    robot: Optional[str] = None
+    sender: str = "closest"  # without run_dir: a heuristic sender name
+    episodes: int = 1
+    skip: int = 0  # episodes played (not written) before the first one written, which is episode_<skip>
+    seed: int = 12345
+    out: str = "episode.gif"  # .gif or .mp4; episode i goes to <stem>_<i><suffix>
+    fps: float = 4.0
+    dpi: int = 80
+    device: str = "cpu"
+    env_backend: str = "auto"
+    env: EnvConfig = field(default_factory=EnvConfig)
+
+
+ConfigStore.instance().store(name="render_schema", node=RenderConfig)
+
+
+# ---------------------------------------------------------------------------- recording
+@dataclass
+class Slot:
+    """What one frame shows: the state at slot k and the last communication slot's outcome."""
+
+    k: int
+    true_map: np.ndarray  # [N, N] uint8 cell codes, row 0 at the bottom
+    belief: np.ndarray  # [N, N] uint8
+    aoi: np.ndarray  # [N, N] uint8
+    robot: tuple[int, int]  # (x, y)
+    vessel: tuple[int, int]
+    sent_at: Optional[int] = None  # the last communication slot before k (None: none yet)
+    block: int = -1  # the block delivered from it, -1 if none
+    transmitters: tuple[int, ...] = ()  # the sensors that transmitted at it
+    collided: tuple[int, ...] = ()  # the sensors that transmitted into a collision
+
+
+@dataclass
+class Episode:
+    slots: list[Slot]
+    n_step: int
+    success: bool
+    collisions: int
+    cfg: EnvConfig
+
+
+def _snapshot(env: CPPOMDPEnv, sent: dict) -> Slot:
+    N = env.cfg.N
+    grid = lambda t: t[0].reshape(N, N).cpu().numpy().copy()  # noqa: E731
+    return Slot(int(env.k[0]), grid(env.map), grid(env.belief), grid(env.aoi), tuple(env.pos[0].tolist()),
+                tuple(env.vessel[0].tolist()), **sent)
+
+
+@torch.no_grad()
+def record(env_cfg: EnvConfig, robot, sender, episodes: int, seed: int, device: str = "cpu",
+           backend: str = "auto") -> list[Episode]:
+    """Plays `episodes` episodes on one grid, as `training.evaluation.evaluate(..., num_envs=1)`
+    does with the same seed, and records every slot. `robot` is a policy module or a planner name."""
+    from tensordict.nn import TensorDictSequential
+    from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+    env = CPPOMDPEnv(env_cfg, num_envs=1, device=device, seed=seed, backend=backend)
+    if isinstance(robot, str):
+        from .planners import PLANNERS
+
+        robot = PLANNERS[robot](env)
+    policy = TensorDictSequential(robot, sender)
+    cfg, out = env.cfg, []
+    td = env.reset()
+    with set_exploration_type(ExplorationType.DETERMINISTIC):
+        for i in range(episodes):
+            if i:
+                td.set("_reset", torch.ones(1, 1, dtype=torch.bool, device=env.device))
+                td = env.reset(td).exclude("_reset")
+            sent = {}  # the last communication slot's outcome
+            slots = [_snapshot(env, sent)]
+            while True:
+                k = int(env.k[0])
+                policy(td)
+                if k % cfg.K_p == 0:  # what the channel makes of the sensors' actions (a pure function)
+                    actions = td.get(("sensors", "action"))
+                    d = env.channel.deliver(actions, torch.ones(1, dtype=torch.bool, device=env.device))
+                    talking = (tuple((actions[0] == 1).nonzero().flatten().tolist()) if cfg.channel == "distributed"
+                               else (0,) if cfg.channel == "centralized" else ())
+                    sent = {"sent_at": k, "block": int(d.block[0]), "transmitters": talking,
+                            "collided": tuple(d.collided[0].nonzero().flatten().tolist())}
+                td = env.step(td).get("next")
+                slots.append(_snapshot(env, sent))
+                if bool(td.get("done")[0, 0]):
+                    ep = td.get("episode")
+                    out.append(Episode(slots, int(ep.get("n_step")[0, 0]), bool(ep.get("success")[0, 0]),
+                                       int(ep.get("collisions")[0, 0]), cfg))
+                    break
+    return out
+
+
+# ---------------------------------------------------------------------------- drawing
+def _rgb(name: str) -> np.ndarray:
+    return np.asarray(COLOURS[name], dtype=float)
+
+
+def map_image(codes: np.ndarray, vessel: tuple[int, int], aoi: Optional[np.ndarray] = None,
+              aoi_max: int = 1) -> np.ndarray:
+    """[N*SUB, N*SUB, 3] RGB of a map (row 0 at the bottom, for origin="lower"): the cell codes'
+    colours, the vessel's cell green, darkened by AoI where `aoi` is given; unknown: checkerboard."""
+    N = codes.shape[0]
+    img = np.empty((N, N, 3))
+    for code, name in CODE_COLOUR.items():
+        img[codes == code] = _rgb(name)
+    if aoi is not None:  # known cells only: an unknown cell's AoI is always the cap
+        shade = 1 - AOI_SHADE * np.minimum(aoi, aoi_max) / max(aoi_max, 1)
+        img *= np.where(codes == UNKNOWN, 1.0, shade)[..., None]
+    img = img.repeat(SUB, 0).repeat(SUB, 1)
+    half = np.arange(N * SUB) // (SUB // 2)
+    checker = (half[:, None] + half[None]) % 2 == 1
+    img[(codes == UNKNOWN).repeat(SUB, 0).repeat(SUB, 1) & checker] = _rgb("unknown_alt")
+    # The robot always knows where the vessel is (its observation's fourth channel): green, unshaded.
+    img[vessel[1] * SUB:(vessel[1] + 1) * SUB, vessel[0] * SUB:(vessel[0] + 1) * SUB] = _rgb("vessel")
+    return img
+
+
+def cell_pixel(panel: str, x: float, y: float, n: int, width: int, height: int) -> tuple[int, int]:
+    """(row, column) in a frame of `width` × `height` pixels of the point (x, y) of a panel in cell
+    units (cell centres at integers, row 0 at the bottom): `n` cells a side, N for "true" and
+    "belief", blocks_per_side for "channel" (whose cell c is block c)."""
+    left, bottom, w, h = PANELS[panel]
+    col = (left + (x + 0.5) / n * w) * width
+    row = (1 - (bottom + (y + 0.5) / n * h)) * height
+    return int(row), int(col)
+
+
+class Renderer:
+    """One matplotlib figure (Agg): the static parts are drawn once, and each frame restores them
+    and draws only what changes (blitting); frames come out as RGB arrays."""
+
+    def __init__(self, cfg: EnvConfig, dpi: int = 80):
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from matplotlib.patches import Circle, Rectangle
+
+        self.cfg, self.plt = cfg, plt
+        N, bps = cfg.N, cfg.blocks_per_side
+        self.b = N // bps
+        self.fig = fig = plt.figure(figsize=FIG_INCHES, dpi=dpi)
+        self.axes = {name: fig.add_axes(rect) for name, rect in PANELS.items()}
+        for a in self.axes.values():
+            a.set_xticks([])
+            a.set_yticks([])
+        self.images, self.robots, self.outlines = {}, {}, {}
+        for name in ("true", "belief"):
+            ax = self.axes[name]
+            self.images[name] = ax.imshow(np.ones((N * SUB, N * SUB, 3)), origin="lower", animated=True,
+                                          extent=(-0.5, N - 0.5, -0.5, N - 0.5), interpolation="nearest")
+            self.robots[name] = ax.add_patch(Circle((0, 0), 0.36, color=COLOURS["robot"], animated=True))
+            self.outlines[name] = [ax.add_patch(Rectangle(
+                ((c % bps) * self.b - 0.5, (c // bps) * self.b - 0.5), self.b, self.b, fill=False, lw=2.4,
+                animated=True)) for c in range(cfg.C)]
+            self.grid_lines = [ax.plot([v - 0.5] * 2, [-0.5, N - 0.5], color="0.55", lw=0.6, animated=True)[0]
+                               for v in range(self.b, N, self.b)]
+            self.grid_lines += [ax.plot([-0.5, N - 0.5], [v - 0.5] * 2, color="0.55", lw=0.6, animated=True)[0]
+                                for v in range(self.b, N, self.b)]
+            self.images[name].grid_lines = self.grid_lines  # drawn over the image, under the robot
+        self.axes["true"].set_title("true map", fontsize=10)
+        self.axes["belief"].set_title("robot's belief (darker: older)", fontsize=10)
+        ax = self.axes["channel"]
+        ax.set_xlim(-0.5, bps - 0.5)
+        ax.set_ylim(-0.5, bps - 0.5)
+        self.cells, self.crosses, self.labels = [], [], []
+        for c in range(cfg.C):
+            x, y = c % bps, c // bps
+            ax.add_patch(Rectangle((x - 0.45, y - 0.45), 0.9, 0.9, facecolor="white", edgecolor="0.5", lw=1))
+            ax.text(x, y, str(c), ha="center", va="center", fontsize=9, color="0.3")
+            # Drawn only over a block that was delivered or collided.
+            self.cells.append(ax.add_patch(Rectangle((x - 0.45, y - 0.45), 0.9, 0.9, edgecolor="0.5", lw=1,
+                                                     animated=True)))
+            self.crosses.append(ax.plot([x - 0.3, x + 0.3, np.nan, x - 0.3, x + 0.3],
+                                        [y - 0.3, y + 0.3, np.nan, y + 0.3, y - 0.3],
+                                        color="white", lw=3, animated=True)[0])
+            self.labels.append(ax.text(x, y, str(c), ha="center", va="center", fontsize=9, color="white",
+                                       animated=True))
+        for a in self.axes.values():
+            a.set_aspect("equal")
+        self.channel_title = ax.text(0.5, 1.03, "", transform=ax.transAxes, ha="center", va="bottom", fontsize=9,
+                                     animated=True)
+        self.title = fig.text(0.5, 0.95, "", ha="center", va="center", fontsize=11, animated=True)
+        fig.canvas.draw()  # the static parts, once
+        self.background = fig.canvas.copy_from_bbox(fig.bbox)
+
+    def _sensor(self, g: int) -> str:
+        return "the sensor" if self.cfg.channel == "centralized" else f"buoy {g}"
+
+    def caption(self, s: Slot) -> str:
+        if self.cfg.channel == "oracle":
+            return "oracle channel: the whole map every slot"
+        if s.sent_at is None:
+            return "no communication slot yet"
+        if s.collided:
+            return f"slot {s.sent_at}: collision ({', '.join(self._sensor(g) for g in s.collided)})"
+        if s.block >= 0:
+            return f"slot {s.sent_at}: block {s.block} from {self._sensor(s.transmitters[0] if s.transmitters else 0)}"
+        return f"slot {s.sent_at}: nobody transmitted"
+
+    def frame(self, s: Slot, n_step: int) -> np.ndarray:
+        """[H, W, 3] uint8 of one slot."""
+        cfg, fig = self.cfg, self.fig
+        fig.canvas.restore_region(self.background)
+        self.images["true"].set_data(map_image(s.true_map, s.vessel))
+        self.images["belief"].set_data(map_image(s.belief, s.vessel, s.aoi, cfg.aoi_max))
+        marked = {c: "collision" for c in s.collided}
+        if s.block >= 0:
+            marked[s.block] = "delivered"
+        for name in ("true", "belief"):
+            ax = self.axes[name]
+            ax.draw_artist(self.images[name])
+            for line in self.images[name].grid_lines:
+                ax.draw_artist(line)
+            for c, kind in marked.items():
+                rect = self.outlines[name][c]
+                rect.set_edgecolor(COLOURS[kind])
+                rect.set_linestyle("--" if kind == "collision" else "-")
+                ax.draw_artist(rect)
+            self.robots[name].center = s.robot
+            ax.draw_artist(self.robots[name])
+        ax = self.axes["channel"]
+        for c, kind in marked.items():
+            self.cells[c].set_facecolor(COLOURS[kind])
+            ax.draw_artist(self.cells[c])
+            if kind == "collision":
+                ax.draw_artist(self.crosses[c])
+            ax.draw_artist(self.labels[c])
+        self.channel_title.set_text(self.caption(s))
+        ax.draw_artist(self.channel_title)
+        self.title.set_text(f"{cfg.task} · {cfg.channel} channel      slot {s.k} / N_step {n_step}")
+        fig.draw_artist(self.title)
+        return np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+
+    def frames(self, episode: Episode) -> np.ndarray:
+        """[N_step + 1, H, W, 3] uint8."""
+        return np.stack([self.frame(s, episode.n_step) for s in episode.slots])
+
+    def close(self) -> None:
+        self.plt.close(self.fig)
+
+
+def write(path: Path, frames: np.ndarray, fps: float) -> None:
+    """GIF through imageio's pillow plugin, MP4 through imageio-ffmpeg (libx264); a file at `path`
+    is always complete."""
+    import imageio.v3 as iio
+
+    path = Path(path)
+    partial = path.with_name(f".{path.stem}.partial{path.suffix}")  # renamed when complete
+    try:
+        if path.suffix == ".gif":
+            iio.imwrite(partial, frames, plugin="pillow", duration=1000 / fps, loop=0)
+        else:
+            iio.imwrite(partial, frames, plugin="FFMPEG", fps=fps, macro_block_size=16)
+        partial.replace(path)
+    finally:
+        partial.unlink(missing_ok=True)
+
+
+def episode_paths(out: str, skip: int, episodes: int) -> list[Path]:
+    p = Path(out)
+    return [p.with_name(f"{p.stem}_{i}{p.suffix}") for i in range(skip, skip + episodes)]
+
+
+def video(env_cfg: EnvConfig, robot, sender, seed: int, dpi: int = 40, device: str = "cpu",
+          backend: str = "auto") -> np.ndarray:
+    """One episode as a [1, N_step + 1, 3, H, W] uint8 array (SummaryWriter.add_video's layout);
+    dpi 40 gives 384 × 144 frames."""
+    ep = record(env_cfg, robot, sender, 1, seed, device, backend)[0]
+    r = Renderer(env_cfg, dpi)
+    try:
+        return r.frames(ep).transpose(0, 3, 1, 2)[None]
+    finally:
+        r.close()
+
+
+# ---------------------------------------------------------------------------- CLI
+def check(rc: RenderConfig) -> None:
+    from .config import MAX_SEED, check_device
+    from .evaluate import ROBOTS
+
+    if not isinstance(rc.episodes, int) or rc.episodes < 1:
+        raise ValueError(f"episodes={rc.episodes!r} is invalid: must be an integer >= 1")
+    if not isinstance(rc.skip, int) or rc.skip < 0:
+        raise ValueError(f"skip={rc.skip!r} is invalid: must be an integer >= 0")
+    if not 0 <= rc.seed <= MAX_SEED:
+        raise ValueError(f"seed={rc.seed!r} is invalid: must be an integer in [0, 2**63-1]")
+    if Path(rc.out).suffix not in FORMATS:
+        raise ValueError(f"out={rc.out!r} is invalid: must end in one of {FORMATS}")
+    if not (isinstance(rc.fps, (int, float)) and 0 < rc.fps <= 60):
+        raise ValueError(f"fps={rc.fps!r} is invalid: must be in (0, 60]")
+    if not isinstance(rc.dpi, int) or not 16 <= rc.dpi <= 400:
+        raise ValueError(f"dpi={rc.dpi!r} is invalid: must be an integer in [16, 400]")
+    if rc.robot is not None and rc.robot not in ROBOTS:
+        raise ValueError(f"robot={rc.robot!r} is invalid: must be one of {ROBOTS} (or omitted with run_dir)")
+    check_device(rc.device)
+
+
+def run(rc: RenderConfig) -> list[tuple[Path, Episode]]:
+    from .planners import RandomRobot
+    from .senders import make_sender
+
+    check(rc)
+    if rc.run_dir:
+        from .evaluate import load_run
+
+        cfg, learned, sender_for = load_run(Path(rc.run_dir), rc.device)
+        env_cfg, sender, name = cfg.env, sender_for(rc.seed), rc.robot or "learned"
+    else:
+        env_cfg, name = rc.env.validate(), rc.robot or "oracle"
+        sender, learned = make_sender(rc.sender, env_cfg, seed=rc.seed), None
+    robot = learned if name == "learned" else RandomRobot(seed=rc.seed) if name == "random" else name
+    episodes = record(env_cfg, robot, sender, rc.skip + rc.episodes, rc.seed, rc.device, rc.env_backend)
+    renderer, written = Renderer(env_cfg, rc.dpi), []
+    try:
+        for path, ep in zip(episode_paths(rc.out, rc.skip, rc.episodes), episodes[rc.skip:]):
+            path.parent.mkdir(parents=True, exist_ok=True)
+            write(path, renderer.frames(ep), rc.fps)
+            print(f"{path}: N_step {ep.n_step} ({'success' if ep.success else 'not finished'}), "
+                  f"{ep.n_step + 1} frames, {ep.collisions} collision slots")
+            written.append((path, ep))
+    finally:
+        renderer.close()
+    return written
+
+
+@hydra.main(version_base="1.3", config_path="../conf", config_name="render")
+def main(cfg) -> None:
+    from .training.checkpoint import CheckpointError
+
+    try:
+        run(OmegaConf.to_object(cfg))
+    except (ValueError, CheckpointError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        sys.exit(2)
+    except KeyboardInterrupt:  # the files already written stay, complete; the one in progress is removed
+        print("interrupted: rendering stopped by a signal", file=sys.stderr)
+        sys.exit(130)
+
+
+if __name__ == "__main__":
+    main()

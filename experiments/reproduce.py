@@ -1,4 +1,4 @@
-"""Train and evaluate all ten settings and write the paper's table and Fig. 6 boxplots.
+"""Train and evaluate all ten settings and write the paper's table and Figs. 5-8, seeds pooled.
 
     python experiments/reproduce.py [--budget laptop] [--seeds 3] [--bench-seeds 1] [--jobs 2]
                                     [--only cjcc_muling,...] [--extra key=value ...]
@@ -10,10 +10,11 @@ checkpoint but no results is resumed from it, so an interrupted reproduction con
 at a time with one torch thread each. The summary goes to <out>: summary.csv, summary.md (N_step mean, 5/25/50/75/95 percentiles and
 success per setting and seed, the oracle planner's row, the paper's medians beside them; then
 seeds pooled: IQM and success with stratified bootstrap CIs, the probability of improvement of
-CJCC / DJCC over CC and RC, cppomdp_rl.seed_stats),
-n_step_boxplot_<task>.png, PROVENANCE.md (one entry per call: command, commit, machine, wall time,
-runs trained) and, per run,
-runs/<setting>_s<seed>/ with its config, results, figures and greedy policy weights: enough for
+CJCC / DJCC over CC and RC, cppomdp_rl.seed_stats), the figures seeds pooled (n_step_boxplots.png:
+Fig. 6; heatmaps_visits.png, heatmaps_blocks.png: Figs. 7-8; training_curves.png: Fig. 5, from the
+runs' training_curves.npz), PROVENANCE.md (one entry per call: command, commit, machine, wall
+time, runs trained) and, per run, runs/<setting>_s<seed>/ with its config, results, training
+curves, figures and greedy policy weights: enough for
 `python -m cppomdp_rl.evaluate run_dir=experiments/results/runs/<setting>_s<seed>`.
 --summary-only rebuilds the summary from those kept runs without training anything.
 """
@@ -80,8 +81,9 @@ def keep(run_dir: Path, out: Path) -> None:
     """The small artefacts of a run, for the repository (not the replay-buffer checkpoint)."""
     dest = out / "runs" / run_dir.name
     dest.mkdir(parents=True, exist_ok=True)
-    for f in ("config.yaml", "results.json", "n_step_test.npy"):
-        shutil.copy2(run_dir / f, dest / f)
+    for f in ("config.yaml", "results.json", "n_step_test.npy", "training_curves.npz"):
+        if (run_dir / f).is_file() or f != "training_curves.npz":  # older runs have no training curves
+            shutil.copy2(run_dir / f, dest / f)
     (dest / "checkpoints").mkdir(exist_ok=True)
     shutil.copy2(run_dir / "checkpoints" / "policy.pt", dest / "checkpoints" / "policy.pt")
     if (run_dir / "figures").is_dir():
@@ -89,11 +91,11 @@ def keep(run_dir: Path, out: Path) -> None:
 
 
 def summarize(settings: list[tuple[str, str, int]], out: Path) -> None:
-    """summary.csv, summary.md (per seed, then seeds pooled with bootstrap CIs) and the boxplots,
+    """summary.csv, summary.md (per seed, then seeds pooled with bootstrap CIs) and the figures,
     from the kept runs in <out>/runs/: rebuilding them needs no training (--summary-only)."""
     from cppomdp_rl import seed_stats
 
-    rows, series, by_seed = [], {t: {} for t in TASKS}, {}
+    rows, by_seed, visits, blocks, curves = [], {}, {}, {}, {}
     for task, strategy, seed in settings:
         run_dir = out / "runs" / f"{strategy}_{task}_s{seed}"
         r = json.loads((run_dir / "results.json").read_text())
@@ -103,8 +105,15 @@ def summarize(settings: list[tuple[str, str, int]], out: Path) -> None:
                      "episodes_trained": sum(p["episodes"] for p in r["phases"]),
                      "train_wall_s": round(r["train_wall_s"])})
         n_step = np.load(run_dir / "n_step_test.npy")
-        series[task].setdefault(strategy.upper(), []).extend(n_step.tolist())
         by_seed.setdefault((task, strategy), []).append(n_step)
+        name = strategy.upper()
+        if "heatmap_visits" in r["evaluation"]:
+            visits.setdefault(task, {}).setdefault(name, []).append(np.asarray(r["evaluation"]["heatmap_visits"]))
+            b = np.asarray(r["evaluation"]["heatmap_blocks"])
+            blocks.setdefault(task, {}).setdefault(name, []).append(b.reshape(*[int(round(b.size ** 0.5))] * 2))
+        if (run_dir / "training_curves.npz").is_file():  # runs from 24e063a on
+            with np.load(run_dir / "training_curves.npz") as z:
+                curves.setdefault(task, {}).setdefault(name, []).append({tag: z[tag] for tag in z.files})
         K = r["config"]["env"]["K"]
         if strategy == "oc" and seed == 0:
             rows.append({"task": task, "strategy": "oracle planner", "seed": seed,
@@ -132,11 +141,31 @@ def summarize(settings: list[tuple[str, str, int]], out: Path) -> None:
                      f"{seed_stats.fmt(seed_stats.success_ci(samples, K), percent=True)} | {better['cc']} | "
                      f"{better['rc']} |")
     (out / "summary.md").write_text("\n".join(lines) + "\n")
-    from cppomdp_rl.training.figures import boxplot
+    write_figures(by_seed, visits, blocks, curves, out)
 
-    for task, s in series.items():
-        if s:
-            boxplot(s, out / f"n_step_boxplot_{task}.png", f"{task}: N_step on the test episodes")
+
+def write_figures(by_seed: dict, visits: dict, blocks: dict, curves: dict, out: Path) -> None:
+    """The paper's figures, seeds pooled: Fig. 6 (n_step_boxplots.png), Figs. 7–8
+    (heatmaps_visits.png, heatmaps_blocks.png) and Fig. 5 (training_curves.png, from the runs that
+    kept their training curves)."""
+    from cppomdp_rl.training import figures as fg
+
+    samples = {t: {s.upper(): v for (task, s), v in by_seed.items() if task == t} for t in TASKS}
+    fg.boxplot_grid(samples, out / "n_step_boxplots.png", "N_step on the test episodes, seeds pooled")
+    if visits:
+        fg.heatmap_grid(visits, out / "heatmaps_visits.png", "Robot location on the test episodes, mean over seeds")
+        fg.heatmap_grid(blocks, out / "heatmaps_blocks.png", "Delivered block on the test episodes, mean over seeds",
+                        annotate=True)
+    if curves:
+        fg.training_curve_grid(curves, out / "training_curves.png",
+                               "Training N_step: mean and 25th–75th percentiles, seeds pooled")
+    kept = sum(len(v) for t in curves.values() for v in t.values())
+    if kept < sum(len(v) for v in by_seed.values()):
+        print(f"training curves: {kept} of {sum(len(v) for v in by_seed.values())} runs kept training_curves.npz "
+              f"(runs written before it existed did not); training_curves.png {'has only those' if kept else 'not drawn'}")
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
 
 
 def main(argv=None) -> int:
@@ -152,7 +181,7 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=HERE / "results", help="where the summary and kept runs go")
     ap.add_argument("--threads", type=int, default=0, help="torch threads per run (0: 1 when --jobs > 1)")
     ap.add_argument("--summary-only", action="store_true",
-                    help="rebuild the summary and boxplots from the kept runs in --out; train nothing")
+                    help="rebuild the summary and figures from the kept runs in --out; train nothing")
     a = ap.parse_args(argv)
     only = {s for s in a.only.split(",") if s}
     unknown = only - {f"{s}_{t}" for s in STRATEGIES for t in TASKS}
@@ -167,7 +196,7 @@ def main(argv=None) -> int:
                 for seed in range(a.seeds if st in ("cjcc", "djcc") else a.bench_seeds)]  # the summary's order
     if a.summary_only:
         summarize(settings, a.out.resolve())
-        print(f"wrote {a.out / 'summary.csv'}, {a.out / 'summary.md'} and the boxplots")
+        print(f"wrote {a.out / 'summary.csv'}, {a.out / 'summary.md'} and the figures")
         return 0
     longest_first = sorted(settings, key=lambda r: r[1] not in ("cjcc", "djcc"))
     t0 = time.time()
@@ -195,7 +224,7 @@ def main(argv=None) -> int:
             f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
             f"{os.cpu_count()} CPUs; jobs={a.jobs}\n\n"
             f"runs trained by this call: {len(trained)} of {len(settings)}; their wall time: {wall / 60:.1f} min\n\n")
-    print(f"wrote {out / 'summary.csv'}, {out / 'summary.md'}, PROVENANCE.md and the boxplots ({wall / 60:.1f} min)")
+    print(f"wrote {out / 'summary.csv'}, {out / 'summary.md'}, PROVENANCE.md and the figures ({wall / 60:.1f} min)")
     return 0
 
 

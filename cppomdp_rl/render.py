@@ -17,8 +17,9 @@ three panels:
 
 - **true map** M_k: free cells white, walls brown, targets orange, the vessel's cell green, the
   robot a blue disc;
-- **belief** M̂_k in the same colours, darkened by its age of information (fresh: full colour;
-  AoI at its cap: 60 % darker); cells never seen are a grey checkerboard;
+- **belief** M̂_k in the same colours, darkened by its age of information (fresh: full colour,
+  then 60 % · sqrt(AoI / cap) darker, so that the first slots of age show); cells never seen are a
+  grey checkerboard;
 - **channel**: the outcome of the last communication slot (sent at slot j, seen from slot j + 1
   on): the delivered block filled purple (and outlined purple on both maps), naming the sensor
   (CJCC's one sensor, or DJCC's buoy g, which owns block g); on a collision every buoy that
@@ -59,7 +60,7 @@ COLOURS = {
     "collision": (0.9, 0.0, 0.0),
 }
 CODE_COLOUR = {FREE: "free", OBSTACLE: "wall", TARGET: "target", UNKNOWN: "unknown"}
-AOI_SHADE = 0.6  # a belief cell at the AoI cap is this much darker than a fresh one
+AOI_SHADE = 0.6  # a belief cell at the AoI cap is this much darker than a fresh one (sqrt scale)
 SUB = 4  # image pixels per cell side in the map images (the checkerboard of unknown cells)
 
 # Figure layout (fractions of the figure): three square panels side by side, the title above.
@@ -179,7 +180,7 @@ def map_image(codes: np.ndarray, vessel: tuple[int, int], aoi: Optional[np.ndarr
     for code, name in CODE_COLOUR.items():
         img[codes == code] = _rgb(name)
     if aoi is not None:  # known cells only: an unknown cell's AoI is always the cap
-        shade = 1 - AOI_SHADE * np.minimum(aoi, aoi_max) / max(aoi_max, 1)
+        shade = 1 - AOI_SHADE * np.sqrt(np.minimum(aoi, aoi_max) / max(aoi_max, 1))
         img *= np.where(codes == UNKNOWN, 1.0, shade)[..., None]
     img = img.repeat(SUB, 0).repeat(SUB, 1)
     half = np.arange(N * SUB) // (SUB // 2)

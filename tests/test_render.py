@@ -171,3 +171,17 @@ def test_no_video_without_figures(smoke_run):
     run_dir, _ = smoke_run("oc_debris", "figures=false")
     assert (run_dir / "tensorboard").is_dir() and video_frames(run_dir) is None
     assert not (run_dir / "figures").exists()
+
+
+def test_the_readme_gifs_are_committed_small_and_decode():
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    readme = (root / "README.md").read_text()
+    gifs = sorted((root / "docs" / "media").glob("*.gif"))
+    assert len(gifs) >= 2
+    for gif in gifs:
+        assert f"(docs/media/{gif.name})" in readme, gif.name
+        assert gif.stat().st_size <= 1_000_000, (gif.name, gif.stat().st_size)
+        frames = iio.imread(gif, index=None)
+        assert 2 <= len(frames) <= 101 and frames.shape[1:] == (288, 768, 3)

@@ -61,6 +61,12 @@ def run_setting(name: str, seed: int, budget: str, extra: list[str], threads: in
     run_dir = run_dir_of(name, seed, runs)
     if finished(name, seed, runs):
         return run_dir
+    if run_dir.is_dir() and not (run_dir / "checkpoints" / "last.pt").is_file():
+        # Stopped before its first checkpoint: nothing to resume, and a fresh run refuses a folder
+        # that holds files. Set it aside (not deleted: its log and config stay readable).
+        aside = run_dir.with_name(f"{run_dir.name}.incomplete-{time.strftime('%Y%m%d-%H%M%S')}")
+        run_dir.rename(aside)
+        print(f"{run_dir} had no checkpoint: moved to {aside}, starting afresh", flush=True)
     if (run_dir / "checkpoints" / "last.pt").is_file():  # interrupted: continue where it stopped
         cmd = [sys.executable, "-m", "cppomdp_rl", f"resume={run_dir}", "progress=false", f"threads={threads}"]
     else:

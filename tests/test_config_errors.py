@@ -68,7 +68,7 @@ def test_out_of_range_value_exits_2_naming_the_key(override, tmp_path):
     ("budget.sensor_episodes=-1", "budget.sensor_episodes"), ("env.N=7", "env.N"),
     ("strategy.aloha_p=2", "strategy.aloha_p"), ("strategy.name=xx", "strategy.name"), ("device=tpu", "device"),
     ("robot.eps_end=0.95", "robot.eps_init"), ("robot.buffer_size=8", "robot.buffer_size"),
-    ("env.channel=oracle", "strategy.learn_sensors"),  # learning sensors on a channel with nothing to send
+    ("env.channel=oracle", "env.channel"),  # DJCC's strategy binds its channel (cppomdp_rl/strategies.py)
     ("sensors.network=ego", "sensors.network"), ("robot.width=0", "robot.width"),
     ("sensors.n_steps=2", "sensors.n_steps"), ("robot.n_steps=0", "robot.n_steps"),
     ("budget.planner_n_test=-1", "budget.planner_n_test"),

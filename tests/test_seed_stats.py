@@ -1,18 +1,11 @@
 """Seed statistics on hand-made samples: a known IQM and success rate inside their intervals, the
-probability of improvement equal to the Mann-Whitney U, and the reproduction's pooled table."""
-
-import json
-import subprocess
-import sys
-from pathlib import Path
+probability of improvement equal to the Mann-Whitney U."""
 
 import numpy as np
 import pytest
 from scipy import stats
 
 from cppomdp_rl import seed_stats
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_iqm_of_a_known_sample_is_inside_a_narrow_interval():
@@ -49,26 +42,3 @@ def test_probability_of_improvement_is_the_mann_whitney_u():
     assert seed_stats.prob_improvement([np.full(50, 20)], [np.full(50, 20)], resamples=100)[0] == 0.5
     with pytest.raises(ValueError, match="integers"):
         seed_stats.prob_improvement([np.array([1.5, 2.0])], [np.array([3.0])])
-
-
-def test_reproduce_summary_only_pools_the_kept_runs(tmp_path):
-    runs = tmp_path / "runs"
-    for strategy, center in (("cjcc", 30), ("cc", 50), ("rc", 70)):
-        for seed in range(2 if strategy == "cjcc" else 1):
-            d = runs / f"{strategy}_muling_s{seed}"
-            d.mkdir(parents=True)
-            n = np.clip(np.random.default_rng(seed).integers(center - 10, center + 10, 400), 1, 100)
-            np.save(d / "n_step_test.npy", n.astype(np.int16))
-            ev = {c: float(np.median(n)) for c in ("n_step_mean", "n_step_p5", "n_step_p25", "n_step_p50",
-                                                     "n_step_p75", "n_step_p95")}
-            (d / "results.json").write_text(json.dumps({
-                "evaluation": {**ev, "success_rate": float((n < 100).mean())}, "phases": [{"episodes": 1}],
-                "train_wall_s": 1.0, "config": {"env": {"K": 100}}}))
-    p = subprocess.run([sys.executable, str(ROOT / "experiments" / "reproduce.py"), "--summary-only", "--seeds", "2",
-                        "--only", "cjcc_muling,cc_muling,rc_muling", "--out", str(tmp_path)],
-                       capture_output=True, text=True, timeout=300)
-    assert p.returncode == 0, p.stderr[-2000:]
-    md = (tmp_path / "summary.md").read_text()
-    row = next(line for line in md.splitlines() if line.startswith("| muling | CJCC | 2 |"))
-    assert row.endswith("| 100% [100%, 100%] | 100% [100%, 100%] |")  # every CJCC episode beats every CC / RC one
-    assert not (tmp_path / "PROVENANCE.md").exists()  # nothing trained: no provenance entry

@@ -256,7 +256,8 @@ class Renderer:
             a.set_aspect("equal")
         self.channel_title = ax.text(0.5, 1.03, "", transform=ax.transAxes, ha="center", va="bottom", fontsize=9,
                                      animated=True)
-        self.title = fig.text(0.5, 0.95, "", ha="center", va="center", fontsize=11, animated=True)
+        fig.text(0.49, 0.95, f"{cfg.task} · {cfg.channel} channel", ha="right", va="center", fontsize=11)
+        self.title = fig.text(0.51, 0.95, "", ha="left", va="center", fontsize=11, animated=True)
         fig.canvas.draw()  # the static parts, once
         self.background = fig.canvas.copy_from_bbox(fig.bbox)
 
@@ -304,7 +305,7 @@ class Renderer:
             ax.draw_artist(self.labels[c])
         self.channel_title.set_text(self.caption(s))
         ax.draw_artist(self.channel_title)
-        self.title.set_text(f"{cfg.task} · {cfg.channel} channel      slot {s.k} / N_step {n_step}")
+        self.title.set_text(f"slot {s.k} / N_step {n_step}")
         fig.draw_artist(self.title)
         return np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
 

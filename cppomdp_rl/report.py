@@ -4,7 +4,9 @@
     python -m cppomdp_rl.report multirun/djcc_muling/<time>
 
 Every `results.json` below the directory is one row; the swept keys are the config keys whose
-values differ between rows. Writes <dir>/report.csv and <dir>/report.png.
+values differ between rows. Writes <dir>/report.csv and <dir>/report.png, and <dir>/report.md:
+one row per setting (the swept values other than the seed), seeds pooled, with the IQM of N_step
+and the success rate, each with a 95 % stratified bootstrap interval (cppomdp_rl.seed_stats).
 """
 
 from __future__ import annotations
@@ -51,7 +53,7 @@ def read_run(path: Path) -> tuple[dict, dict]:
         r = json.loads(path.read_text())
         row = {"run_dir": str(path.parent), "experiment": r["experiment"], "seed": r["seed"],
                "train_wall_s": round(r["train_wall_s"], 1), **{m: r["evaluation"][m] for m in METRICS},
-               "oracle_planner_n_step_p50": r["oracle_planner"]["n_step_p50"]}
+               "oracle_planner_n_step_p50": r["oracle_planner"]["n_step_p50"], "K": r["config"]["env"]["K"]}
         return row, flatten(r["config"])
     except (ValueError, KeyError, TypeError) as e:  # JSONDecodeError and UnicodeDecodeError are ValueErrors
         raise ValueError(f"{path} is not a finished run's results.json ({type(e).__name__}: {e})") from e
@@ -82,6 +84,28 @@ def plot(rows: list[dict], swept: list[str], path: Path) -> None:
     fig.savefig(path, dpi=120)
 
 
+def seeds_pooled(rows: list[dict], swept: list[str]) -> str:
+    """Markdown: per setting (swept keys but the seed), the seeds pooled with bootstrap intervals."""
+    import numpy as np
+
+    from . import seed_stats
+
+    keys = [k for k in swept if k != "seed"]
+    groups: dict = {}
+    for r in rows:
+        groups.setdefault(tuple(r.get(k) for k in keys), []).append(r)
+    head = " | ".join(keys) or "setting"
+    lines = [f"| {head} | experiment | seeds | IQM N_step [95 % CI] | success [95 % CI] |",
+             "|" + "---|" * (len(keys or [0]) + 4)]
+    for values, group in groups.items():
+        samples = [np.load(Path(r["run_dir"]) / "n_step_test.npy") for r in group]
+        cells = " | ".join(str(v) for v in values) or "all runs"
+        lines.append(f"| {cells} | {group[0]['experiment']} | {len(group)} | "
+                     f"{seed_stats.fmt(seed_stats.iqm_ci(samples))} | "
+                     f"{seed_stats.fmt(seed_stats.success_ci(samples, group[0]['K']), percent=True)} |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) != 1:
@@ -99,7 +123,9 @@ def main(argv=None) -> int:
         w.writeheader()
         w.writerows(rows)
     plot(rows, swept, root / "report.png")
-    print(f"{len(rows)} runs, swept: {', '.join(swept) or 'nothing'}\nwrote {root / 'report.csv'} and {root / 'report.png'}")
+    (root / "report.md").write_text(seeds_pooled(rows, swept))
+    print(f"{len(rows)} runs, swept: {', '.join(swept) or 'nothing'}\nwrote {root / 'report.csv'}, "
+          f"{root / 'report.md'} and {root / 'report.png'}")
     return 0
 
 

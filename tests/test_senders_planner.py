@@ -166,6 +166,40 @@ def test_distance_fields_bfs():
     assert d[0, 1, 0].item() >= 10_000  # obstacles are unreachable
 
 
+def planner_action(env) -> int:
+    td = env.reset() if env.obs is None else TensorDict({}, batch_size=[env.B])
+    return int(OraclePlanner(env)(td)["robot", "action"][0])
+
+
+def test_oracle_planner_prefers_the_vessels_row_among_equally_short_moves():
+    from _helpers import set_muling
+
+    env = make_env("muling", "oracle", B=1, seed=0)
+    env.reset()
+    env.pos = torch.tensor([[3, 3]])
+    set_muling(env, [[[6, 7], [0, 0]]], [[True, False]])  # up-right of the robot: right and up are equally short
+    up = 2  # MOVES: right, left, up (y + 1, toward the vessel's row N - 1), down
+    assert planner_action(env) == up
+    set_muling(env, [[[6, 1], [0, 0]]], [[True, False]])  # down-right: right is as short as down, and not farther
+    assert planner_action(env) == 0
+
+
+def test_oracle_planner_stays_at_its_goal_with_a_blocked_move():
+    from _helpers import set_muling
+
+    env = make_env("muling", "oracle", B=1, seed=0)
+    env.reset()
+    N = env.cfg.N
+    env.pos = env.vessel.clone()  # the last target drifted onto the robot at the vessel: it is visited
+    set_muling(env, [[[0, 0], [1, 0]]], [[False, False]])
+    assert int(env.vessel[0, 1]) == N - 1
+    a = planner_action(env)
+    assert a == 2, "at the vessel the planner should push against the top edge (and succeed), not step away"
+    env.step(TensorDict({("robot", "action"): torch.tensor([a]), ("sensors", "action"): torch.zeros(1, 1, dtype=torch.long)},
+                        batch_size=[1]))
+    assert bool(env.terminated[0]), "staying at the vessel with every target visited ends the episode"
+
+
 def run_episodes(env, robot, sender):
     td = env.reset()
     policy = TensorDictSequential(robot, sender)

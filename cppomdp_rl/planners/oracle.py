@@ -3,8 +3,14 @@
 It reads the simulator's state (privileged information no learned robot has) and, every slot,
 computes BFS distance fields on the current map — batched over grids and goals — then takes the
 move that descends the field toward its next goal. For data muling the next goal is the first node
-of the shorter visiting order. Openings and targets that will drift are not anticipated: this is
-the floor of what perfect current knowledge buys, not of what is possible.
+of the shorter visiting order. A move off the map or into an obstacle leaves the robot where it
+is, so it costs the field at the robot's own cell: at its goal the planner stays instead of
+stepping away and back. Among equally short moves it takes the one toward the vessel's row
+(then the fixed move order): progress toward the vessel survives drift, sideways alignment with an
+opening or a target that will move does not.
+
+It is a greedy shortest-path re-planner, not an optimal policy: drift is not anticipated, and a
+learned robot can beat it.
 """
 
 from __future__ import annotations
@@ -76,10 +82,13 @@ class OraclePlanner(TensorDictModuleBase):
             ).squeeze(1)
             goal = torch.where(active.any(-1)[:, None], target_field, goal)
         nxt = env.pos[:, None, :] + grid.moves[None]  # [B, 4, 2]
-        inside = grid.inside(nxt)
-        cost = goal.gather(1, grid.cell_id(nxt.clamp(0, N - 1)))
-        cost = torch.where(inside, cost, FAR + 1)
-        tensordict.set(("robot", "action"), cost.argmin(-1))  # first minimum: fixed tie-break order
+        free_cells = env.map != OBSTACLE
+        moves = grid.inside(nxt) & free_cells.gather(1, grid.cell_id(nxt.clamp(0, N - 1)))
+        lands = torch.where(moves[..., None], nxt, env.pos[:, None, :])  # a blocked move stays put
+        cost = goal.gather(1, grid.cell_id(lands))
+        rows_to_vessel = (lands[..., 1] - env.vessel[:, None, 1]).abs()
+        key = cost * (N + 1) + rows_to_vessel  # path length first, then the vessel's row
+        tensordict.set(("robot", "action"), key.argmin(-1))  # then the first minimum: fixed move order
         return tensordict
 
 

@@ -31,6 +31,12 @@ def test_reproduce_summary_only_pools_the_kept_runs(tmp_path):
     md = (tmp_path / "summary.md").read_text()
     row = next(line for line in md.splitlines() if line.startswith("| muling | CJCC | 2 |"))
     assert row.endswith("| 100% [100%, 100%] | 100% [100%, 100%] |")  # every CJCC episode beats every CC / RC one
+    from scipy import stats
+
+    pooled = np.concatenate([np.load(runs / f"cjcc_muling_s{s}" / "n_step_test.npy") for s in (0, 1)])
+    iqm = stats.trim_mean(pooled, 0.25)
+    point, lo, hi = (float(v) for v in row.split("|")[4].replace("[", "").replace("]", "").replace(",", "").split())
+    assert point == round(iqm, 1) and lo <= iqm <= hi and hi - lo < 3
     assert not (tmp_path / "PROVENANCE.md").exists()  # nothing trained: no provenance entry
 
 

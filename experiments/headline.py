@@ -43,7 +43,7 @@ def learned(runs: Path, setting: str) -> str:
     success = sum(r["evaluation"]["success_rate"] * k for r, k in zip(results, w)) / sum(w)
     p5, p50, p95 = np.percentile(n, [5, 50, 95])
     seeds = f", {len(dirs)} seeds" if len(dirs) > 1 else ""
-    return f"{p50:.0f} [{p5:.0f}–{p95:.0f}], {success:.0%}{seeds}"
+    return f"{p50:.0f} [{p5:.0f}–{p95:.0f}], {success:.1%}{seeds}"
 
 
 def belief(rows: list[dict], task: str, strategy: str) -> str:
@@ -56,7 +56,7 @@ def belief(rows: list[dict], task: str, strategy: str) -> str:
     succ = [r["success_rate"] for r in hits]
     if len(hits) == 1:
         r = hits[0]
-        cell = f"{r['n_step_p50']:.0f} [{r['n_step_p5']:.0f}–{r['n_step_p95']:.0f}], {r['success_rate']:.0%}"
+        cell = f"{r['n_step_p50']:.0f} [{r['n_step_p5']:.0f}–{r['n_step_p95']:.0f}], {r['success_rate']:.1%}"
     else:  # one row per learned sender: the range over senders
         cell = f"{med[0]}–{med[-1]}, {min(succ):.0%}–{max(succ):.0%} ({len(hits)} senders)"
     return cell + (" (ALOHA)" if strategy == "djcc" else "")

@@ -14,14 +14,14 @@ writes the figures as JSON.
 from __future__ import annotations
 
 import json
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
 
 import hydra
 from hydra.core.config_store import ConfigStore
-from omegaconf import OmegaConf
+
+from .cli import run_cli
 
 from .envs import EnvConfig
 from .planners import PLANNERS, RandomRobot
@@ -121,16 +121,7 @@ def run(ec: EvaluateConfig) -> dict:
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="evaluate")
 def main(cfg) -> None:
-    from .training.checkpoint import CheckpointError
-
-    try:
-        run(OmegaConf.to_object(cfg))
-    except (ValueError, CheckpointError) as e:
-        print(f"error: {e}", file=sys.stderr)
-        sys.exit(2)
-    except KeyboardInterrupt:  # Ctrl-C mid-evaluation: nothing was written (out= comes last)
-        print("interrupted: evaluation stopped by a signal; nothing written", file=sys.stderr)
-        sys.exit(130)
+    run_cli(run, cfg, "evaluation stopped by a signal; nothing written")  # out= is written last
 
 
 if __name__ == "__main__":

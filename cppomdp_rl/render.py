@@ -31,7 +31,6 @@ with "slot k / N_step" above them.
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
@@ -40,7 +39,8 @@ import hydra
 import numpy as np
 import torch
 from hydra.core.config_store import ConfigStore
-from omegaconf import OmegaConf
+
+from .cli import run_cli
 
 from .envs import CPPOMDPEnv, EnvConfig
 from .envs.grid import FREE, OBSTACLE, TARGET, UNKNOWN
@@ -403,16 +403,7 @@ def run(rc: RenderConfig) -> list[tuple[Path, Episode]]:
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="render")
 def main(cfg) -> None:
-    from .training.checkpoint import CheckpointError
-
-    try:
-        run(OmegaConf.to_object(cfg))
-    except (ValueError, CheckpointError) as e:
-        print(f"error: {e}", file=sys.stderr)
-        sys.exit(2)
-    except KeyboardInterrupt:  # the files already written stay, complete; the one in progress is removed
-        print("interrupted: rendering stopped by a signal", file=sys.stderr)
-        sys.exit(130)
+    run_cli(run, cfg, "rendering stopped by a signal")  # the files already written stay, complete
 
 
 if __name__ == "__main__":

@@ -132,6 +132,21 @@ def interleaved(loop: LoopBatches, ceiling, batches: int, every: int) -> tuple[f
     return t_loop, t_ceil / n_ceil, n_ceil
 
 
+def measured_row(loop: LoopBatches, ceiling, batches: int, every: int, **extra) -> dict:
+    """One benchmark row: the loop's rates and its fraction of the interleaved network ceiling."""
+    t_loop, c, n_ceil = interleaved(loop, ceiling, batches, every)
+    r = loop.stats(t_loop, batches)
+    r.update(**extra, network_only_s_per_batch=c, network_only_batches=n_ceil, loop_s_per_batch=t_loop / batches,
+             fraction_of_ceiling=c / (t_loop / batches))
+    return r
+
+
+def write(out: dict, path: str) -> None:
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_text(json.dumps(out, indent=2))
+    print(f"wrote {path}")
+
+
 CONF = Path(__file__).resolve().parents[2] / "conf"
 PHASE_TYPES = {  # phase type → (experiment whose config it runs, learning group)
     "robot phase": ("cjcc", "robot"), "CJCC sensor phase": ("cjcc", "sensors"), "DJCC sensor phase": ("djcc", "sensors"),
@@ -163,12 +178,9 @@ def budget_rows(budget: str, task: str, batches: int, every: int, backend: str, 
         dqn = {"robot": cfg.robot, "sensors": cfg.sensors}
         loop = LoopBatches(cfg.env, group, num_envs, frames_per_env, 0, {}, backend, dqn, precision, warmup_batches=2)
         ceiling = ceiling_batch(cfg.env, group, num_envs, frames_per_env, 0, {}, dqn, precision)
-        t_loop, c, n_ceil = interleaved(loop, ceiling, batches, every)
-        r = loop.stats(t_loop, batches)
-        r.update(phase_type=name, group=group, channel=cfg.env.channel, num_envs=num_envs,
-                 frames_per_env=frames_per_env, robot_slots_per_s=r["env_slots_per_s"],
-                 network_only_s_per_batch=c, network_only_batches=n_ceil, loop_s_per_batch=t_loop / batches,
-                 fraction_of_ceiling=c / (t_loop / batches))
+        r = measured_row(loop, ceiling, batches, every, phase_type=name, group=group, channel=cfg.env.channel,
+                         num_envs=num_envs, frames_per_env=frames_per_env)
+        r["robot_slots_per_s"] = r["env_slots_per_s"]
         rows.append(r)
         rate[name] = r["robot_slots_per_s"] / cfg.env.K  # episodes/s if every episode ran to K
         print(f"{name:18s}: {r['robot_slots_per_s']:9,.0f} robot slots/s {r['episodes_per_s']:7.1f} episodes/s  "
@@ -180,10 +192,9 @@ def budget_rows(budget: str, task: str, batches: int, every: int, backend: str, 
         cfg = budget_config(budget, strategy, task, precision)
         b = cfg.budget
         sensor_type = "DJCC sensor phase" if cfg.env.channel == "distributed" else "CJCC sensor phase"
-        seconds = sum(p.episodes / rate["robot phase" if p.group == "robot" else sensor_type]
-                      for p in schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes))
-        projected[strategy] = {"minutes": seconds / 60, "episodes": b.robot_episodes * (b.n_rounds + 1)
-                               + b.sensor_episodes * b.n_rounds if cfg.strategy.learn_sensors else b.robot_episodes}
+        phases = schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes)
+        seconds = sum(p.episodes / rate["robot phase" if p.group == "robot" else sensor_type] for p in phases)
+        projected[strategy] = {"minutes": seconds / 60, "episodes": sum(p.episodes for p in phases)}
         print(f"projected {strategy}_{task} at budget={budget}: {seconds / 60:6.1f} min (upper bound)", flush=True)
     return rows, projected
 
@@ -218,9 +229,7 @@ def main(argv=None):
         out = {"benchmark": "training", "budget": a.budget, "task": a.task, "precision": a.precision, **meta,
                "rows": rows, "projected_run_minutes": projected,
                "note": "untrained agents: episodes near K slots, so the projection is an upper bound"}
-        Path(a.out).parent.mkdir(parents=True, exist_ok=True)
-        Path(a.out).write_text(json.dumps(out, indent=2))
-        print(f"wrote {a.out}")
+        write(out, a.out)
         return
     upb = {"robot": a.robot_upb, "sensors": a.sensor_upb}
     rows = []
@@ -230,11 +239,9 @@ def main(argv=None):
         num_envs, frames_per_env = budget.collector_shape(group)
         loop = LoopBatches(env_cfg, group, num_envs, frames_per_env, a.width, upb, a.env_backend)
         ceiling = ceiling_batch(env_cfg, group, num_envs, frames_per_env, a.width, upb)
-        t_loop, c, n_ceil = interleaved(loop, ceiling, a.batches, a.ceiling_every)
-        r = loop.stats(t_loop, a.batches)
-        r.update(group=group, num_envs=num_envs, frames_per_env=frames_per_env, network_only_s_per_batch=c,
-                 network_only_batches=n_ceil, loop_s_per_batch=t_loop / a.batches,
-                 fraction_of_ceiling=c / (t_loop / a.batches))
+        r = measured_row(loop, ceiling, a.batches, a.ceiling_every, group=group, num_envs=num_envs,
+                         frames_per_env=frames_per_env)
+        c = r["network_only_s_per_batch"]
         rows.append(r)
         print(f"{group:8s} phase: {r['env_slots_per_s']:9,.0f} env slots/s  {r['grad_updates_per_s']:6.1f} updates/s  "
               f"loop {r['loop_s_per_batch'] * 1e3:6.1f} ms/batch, networks alone {c * 1e3:6.1f} ms/batch "
@@ -242,9 +249,7 @@ def main(argv=None):
     out = {"benchmark": "training", "task": a.task, "channel": a.channel, "num_envs": a.num_envs,
            "frames_per_env": a.frames_per_env, "env_backend": a.env_backend, "torch_threads": torch.get_num_threads(),
            "machine": platform.processor() or platform.machine(), "torch": torch.__version__, "rows": rows}
-    Path(a.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(a.out).write_text(json.dumps(out, indent=2))
-    print(f"wrote {a.out}")
+    write(out, a.out)
 
 
 if __name__ == "__main__":

@@ -30,7 +30,7 @@ def iqm(x: np.ndarray, axis: int = -1) -> np.ndarray:
 def _ci(samples: Sequence[np.ndarray], statistic, seed: int, resamples: int) -> tuple[float, float, float]:
     samples = [np.asarray(s, dtype=float) for s in samples]
     point = float(statistic(*samples, axis=-1))
-    if all(np.ptp(s) == 0 for s in samples) and len({float(s.flat[0]) for s in samples if s.size}) <= 1:
+    if np.unique(np.concatenate(samples)).size <= 1:
         return point, point, point  # one value everywhere: every resample gives the point
     res = stats.bootstrap(samples, statistic, n_resamples=resamples, vectorized=True, method="percentile",
                           batch=100, rng=np.random.default_rng(seed))

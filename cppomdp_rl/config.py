@@ -107,10 +107,7 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     strategy_of(cfg).check(cfg)  # channel, learning groups, sender and run name bound to strategy.name
     if s.aloha_p is not None:
         need(finite_in(s.aloha_p, 0, 1), "strategy.aloha_p", s.aloha_p, "in [0, 1] or null")
-    if s.learn_sensors:
-        need(cfg.env.channel != "oracle", "strategy.learn_sensors", s.learn_sensors,
-             "false with env.channel='oracle' (nothing to learn)")
-    if s.learn_sensors:
+    if s.learn_sensors:  # (the strategy binds learning sensors to a channel with something to send)
         need(cfg.sensors.network not in ROBOT_ONLY, "sensors.network", cfg.sensors.network,
              f"not one of {ROBOT_ONLY} (robot-only architectures)")
     cfg.env.validate()

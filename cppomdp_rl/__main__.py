@@ -46,7 +46,19 @@ def main(cfg: DictConfig) -> float:
     out = hydra_dir
     try:
         train_cfg = to_dataclass(cfg)  # range checks: before anything is written
-        if train_cfg.resume:
+        if train_cfg.study.name is not None and not train_cfg.resume:
+            from .study import plan
+
+            action, arg = plan(train_cfg, hydra_dir)  # a finished run is skipped, a stopped one resumed
+            if action == "done":
+                _drop_if_empty(hydra_dir)  # a run kept in the results, none trained here
+                ev = arg["evaluation"]
+                print(f"{train_cfg.study.name}/{train_cfg.study.run}: already done (N_step median "
+                      f"{ev['n_step_p50']:.0f}, success {ev['success_rate']:.1%}); nothing trained")
+                return ev["n_step_mean"]
+            if action == "resume":
+                train_cfg.resume = str(arg)
+        elif train_cfg.resume:
             check_resume_overrides(HydraConfig.get().overrides.task)
             out = Path(train_cfg.resume)
             _drop_if_empty(hydra_dir)  # a resume writes into its own run's folder

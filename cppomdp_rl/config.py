@@ -59,6 +59,16 @@ class BudgetConfig:
 
 
 @dataclass
+class StudyConfig:
+    """A run's place in a study (cppomdp_rl/study.py, conf/study/<name>.yaml); name None: no study."""
+    name: Optional[str] = None
+    run: str = ""  # the run's folder within the study, set by the study or its variant file
+    runs_dir: str = "experiments/runs"  # runs train in <runs_dir>/<name>/<run> (checkpoints, logs)
+    results_dir: str = "experiments/results"  # finished runs are kept in <results_dir>/<name>/<run>
+    page: Optional[str] = "docs/results"  # the study's generated page, <page>/<name>.md; null: none
+
+
+@dataclass
 class TrainConfig:
     experiment: str = "cjcc_muling"
     seed: int = 0
@@ -68,6 +78,7 @@ class TrainConfig:
     budget: BudgetConfig = field(default_factory=BudgetConfig)
     robot: DQNConfig = field(default_factory=DQNConfig)
     sensors: DQNConfig = field(default_factory=DQNConfig)
+    study: StudyConfig = field(default_factory=StudyConfig)
     resume: Optional[str] = None  # a run directory to continue from its last checkpoint
     progress: bool = True  # console progress bar
     figures: bool = True
@@ -110,6 +121,11 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     if s.learn_sensors:  # (the strategy binds learning sensors to a channel with something to send)
         need(cfg.sensors.network not in ROBOT_ONLY, "sensors.network", cfg.sensors.network,
              f"not one of {ROBOT_ONLY} (robot-only architectures)")
+    if cfg.study.name is not None:
+        name_ok = re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.=-]*", cfg.study.name or "")
+        need(name_ok, "study.name", cfg.study.name, "a folder name (letters, digits, _ . = -)")
+        run_ok = re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.=-]*", cfg.study.run)
+        need(run_ok, "study.run", cfg.study.run, "a folder name (letters, digits, _ . = -), set by the study")
     cfg.env.validate()
     cfg.robot.validate("robot", n_actions=4)
     cfg.sensors.validate("sensors", n_actions=cfg.env.sensor_actions)

@@ -2,6 +2,7 @@
 
     python -m cppomdp_rl -m +experiment=djcc_muling env.K_p=3,5,10 env.eta=0.5,1,2
     python -m cppomdp_rl.report multirun/djcc_muling/<time>
+    python -m cppomdp_rl.report --study kp_eta     # a study's kept runs and docs/results/kp_eta.md
 
 Every `results.json` below the directory is one row; the swept keys are the config keys whose
 values differ between rows. Writes <dir>/report.csv and <dir>/report.png, and <dir>/report.md:
@@ -59,29 +60,50 @@ def read_run(path: Path) -> tuple[dict, dict]:
         raise ValueError(f"{path} is not a finished run's results.json ({type(e).__name__}: {e})") from e
 
 
+IDENTITY = ("experiment", "strategy.", "env.channel", "env.task", "study.", "seed")  # not swept dimensions
+
+
 def plot(rows: list[dict], swept: list[str], path: Path) -> None:
+    """N_step median (bars: 25th-75th), transmissions and collisions per communication slot against
+    the first numeric swept key, one line per experiment and value of the other swept keys; seeds of
+    one setting are averaged."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import numpy as np
 
-    fig, ax = plt.subplots(figsize=(6, 3.6))
-    x_key = swept[0] if swept else "run"
-    groups: dict = {}
+    dims = [k for k in swept if not k.startswith(IDENTITY)]
+    numeric = [k for k in dims if all(isinstance(r.get(k), (int, float)) and not isinstance(r.get(k), bool)
+                                      for r in rows)]
+    x_key = numeric[0] if numeric else None
+    others = [k for k in dims if k != x_key]
+    lines: dict = {}
     for i, r in enumerate(rows):
-        label = ", ".join(f"{k}={r[k]}" for k in swept[1:]) or "median"
-        groups.setdefault(label, []).append((r.get(x_key, i), r["n_step_p50"], r["n_step_p25"], r["n_step_p75"]))
-    for label, pts in groups.items():
-        pts.sort(key=lambda p: p[0])
-        xs = list(range(len(pts))) if not all(isinstance(p[0], (int, float)) for p in pts) else [p[0] for p in pts]
-        ax.errorbar(xs, [p[1] for p in pts], yerr=[[p[1] - p[2] for p in pts], [p[3] - p[1] for p in pts]],
-                    marker="o", capsize=3, label=label)
-    ax.set_xlabel(x_key)
-    ax.set_ylabel("$N_{step}$ median (bars: 25th–75th)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+        label = ", ".join([r["experiment"], *(f"{k}={r.get(k)}" for k in others)])
+        x = r[x_key] if x_key else i
+        lines.setdefault(label, {}).setdefault(x, []).append(r)
+    panels = [("n_step_p50", "$N_{step}$ median (bars: 25th–75th)"), ("transmissions_per_comm_slot",
+              "transmissions / comm slot"), ("collisions_per_comm_slot", "collisions / comm slot")]
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    for label, by_x in lines.items():
+        xs = sorted(by_x)
+        for ax, (key, _) in zip(axes, panels):
+            y = [np.mean([r[key] for r in by_x[x]]) for x in xs]
+            if key == "n_step_p50":
+                lo = [y_ - np.mean([r["n_step_p25"] for r in by_x[x]]) for x, y_ in zip(xs, y)]
+                hi = [np.mean([r["n_step_p75"] for r in by_x[x]]) - y_ for x, y_ in zip(xs, y)]
+                ax.errorbar(xs, y, yerr=[lo, hi], marker="o", capsize=3, label=label)
+            else:
+                ax.plot(xs, y, marker="o", label=label)
+    for ax, (_, ylabel) in zip(axes, panels):
+        ax.set_xlabel(x_key or "run")
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=6)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def seeds_pooled(rows: list[dict], swept: list[str]) -> str:
@@ -93,37 +115,63 @@ def seeds_pooled(rows: list[dict], swept: list[str]) -> str:
     keys = [k for k in swept if k != "seed"]
     groups: dict = {}
     for r in rows:
-        groups.setdefault(tuple(r.get(k) for k in keys), []).append(r)
+        groups.setdefault(tuple(json.dumps(r.get(k)) for k in keys), []).append(r)  # lists are values too
     head = " | ".join(keys) or "setting"
     lines = [f"| {head} | experiment | seeds | IQM N_step [95 % CI] | success [95 % CI] |",
              "|" + "---|" * (len(keys or [0]) + 4)]
     for values, group in groups.items():
         samples = [np.load(Path(r["run_dir"]) / "n_step_test.npy") for r in group]
-        cells = " | ".join(str(v) for v in values) or "all runs"
+        cells = " | ".join(str(json.loads(v)) for v in values) or "all runs"
         lines.append(f"| {cells} | {group[0]['experiment']} | {len(group)} | "
                      f"{seed_stats.fmt(seed_stats.iqm_ci(samples))} | "
                      f"{seed_stats.fmt(seed_stats.success_ci(samples, group[0]['K']), percent=True)} |")
     return "\n".join(lines) + "\n"
 
 
+def write(root: Path, md: bool = True) -> tuple[list[dict], list[str]]:
+    """report.csv, report.png and (md) report.md, seeds pooled, of the runs below `root`."""
+    rows, swept = collect(root)
+    with open(root / "report.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()), lineterminator="\n")
+        w.writeheader()
+        w.writerows([{**r, "run_dir": str(Path(r["run_dir"]).relative_to(root))} for r in rows])
+    plot(rows, swept, root / "report.png")
+    if md:
+        (root / "report.md").write_text(seeds_pooled(rows, swept))
+    return rows, swept
+
+
+def write_study(name: str, root: Path, page: Path | None) -> None:
+    """A study's report.csv and report.png in `root` (its kept runs), and its page (cppomdp_rl/study_page.py)."""
+    from .study_page import study_page
+
+    write(root, md=False)
+    if page is not None:
+        page.parent.mkdir(parents=True, exist_ok=True)
+        page.write_text(study_page(name, root, page))
+
+
 def main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    if len(argv) != 1:
-        print(__doc__, file=sys.stderr)
-        return 2
-    root = Path(argv[0])
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("root", nargs="?", type=Path, help="a multirun directory (or a study's kept runs)")
+    ap.add_argument("--study", help="a study's name: its kept runs (experiments/results/<study>) and its page "
+                                    "(docs/results/<study>.md) are rewritten")
+    a = ap.parse_args(argv)
+    if (a.root is None) == (a.study is None):
+        ap.error("give a directory or --study NAME")
     try:
-        rows, swept = collect(root)
+        if a.study:
+            root, page = Path("experiments/results") / a.study, Path("docs/results") / f"{a.study}.md"
+            write_study(a.study, root, page)
+            print(f"wrote {root}/report.csv, {root}/report.png and {page}")
+            return 0
+        rows, swept = write(a.root)
     except ValueError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    fields = list(rows[0].keys())
-    with open(root / "report.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields)
-        w.writeheader()
-        w.writerows(rows)
-    plot(rows, swept, root / "report.png")
-    (root / "report.md").write_text(seeds_pooled(rows, swept))
+    root = a.root
     print(f"{len(rows)} runs, swept: {', '.join(swept) or 'nothing'}\nwrote {root / 'report.csv'}, "
           f"{root / 'report.md'} and {root / 'report.png'}")
     return 0

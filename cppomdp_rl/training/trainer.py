@@ -34,7 +34,7 @@ FORMAT = 2  # 2: the run's identity, the training time so far and a checksum (ch
 # The config keys that cannot change the training trajectory: left out of the run's identity, so
 # that a resume may run with other threads or progress bar, or a config.yaml's evaluation size edited.
 FREE_KEYS = ("resume", "progress", "threads", "figures", "env_backend", "budget.n_test", "budget.planner_n_test",
-             "budget.eval_envs")
+             "budget.eval_envs", "study.name", "study.run", "study.runs_dir", "study.results_dir", "study.page")
 
 
 class Interrupted(RuntimeError):

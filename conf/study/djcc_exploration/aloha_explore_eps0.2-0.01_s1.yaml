@@ -1,0 +1,11 @@
+# @package _global_
+defaults:
+  - override /strategy: djcc
+  - override /scenario: debris
+study:
+  run: aloha_explore_eps0.2-0.01_s1
+seed: 1
+sensors:
+  eps_end: 0.01
+  eps_init: 0.2
+  explore_probs: [0.8889, 0.1111]

@@ -1,0 +1,8 @@
+# @package _global_
+defaults:
+  - override /strategy: djcc
+  - override /scenario: debris
+study:
+  run: eta0
+env:
+  eta: 0.0

@@ -1,0 +1,8 @@
+# @package _global_
+defaults:
+  - override /strategy: oc
+  - override /scenario: muling
+study:
+  run: oc_muling_s0_12k
+budget:
+  robot_episodes: 12000

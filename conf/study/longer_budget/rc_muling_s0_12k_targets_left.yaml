@@ -1,0 +1,10 @@
+# @package _global_
+defaults:
+  - override /strategy: rc
+  - override /scenario: muling
+study:
+  run: rc_muling_s0_12k_targets_left
+budget:
+  robot_episodes: 12000
+env:
+  targets_left_in_obs: true

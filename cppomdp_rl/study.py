@@ -1,0 +1,140 @@
+"""Studies: a set of runs as one Hydra multirun, kept and reported in one place.
+
+    python -m cppomdp_rl -m +study=kp_eta [hydra/launcher=local_parallel]
+
+A study is `conf/study/<name>.yaml`: it sets `study.name`, the budget, the sweep
+(`hydra.sweeper.params`) and each run's folder name `study.run`. A study of unrelated runs sweeps
+over its variant files, `conf/study/<name>/<run>.yaml`, one experiment and its overrides each.
+
+Each run trains in `<study.runs_dir>/<name>/<run>/` (checkpoints with replay buffers, TensorBoard:
+not for the repository). When the sweep ends, `StudyCallback` keeps every finished run's small
+artefacts in `<study.results_dir>/<name>/<run>/` and writes the study's report there and its
+page, `<study.page>/<name>.md` (cppomdp_rl/report.py).
+
+Re-running a study trains only what is missing: a run already kept, or finished in its training
+folder, is skipped when its recorded config agrees with the study's on every key it records (a
+key added to the schema later takes a default that keeps the old behaviour); one that disagrees is
+an error naming the key, and nothing is overwritten. A run stopped after a checkpoint resumes; one
+stopped before its first checkpoint is set aside and started afresh.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any, Optional
+
+from .config import TrainConfig
+from .report import flatten
+
+# Keys that do not change what a run computes or where it is kept in the comparison with a finished run.
+NOT_COMPARED = ("resume", "progress", "threads", "figures", "env_backend")
+KEPT_FILES = ("config.yaml", "results.json", "n_step_test.npy", "training_curves.npz", "belief_planner.json",
+              "q_gap.json")
+
+
+def kept_dir(cfg: TrainConfig) -> Path:
+    return Path(cfg.study.results_dir) / cfg.study.name / cfg.study.run
+
+
+def disagreement(recorded: dict, cfg: TrainConfig) -> Optional[str]:
+    """The first config key on which a finished run's recorded config and `cfg` differ, as
+    'key=recorded (study: wanted)'; None when they agree on every key the record holds."""
+    wanted = flatten(asdict(cfg))
+    for key, value in sorted(flatten(recorded).items()):
+        if key in NOT_COMPARED or key.startswith("study.") or key not in wanted:
+            continue
+        if value != wanted[key]:
+            return f"{key}={value!r} (the study: {wanted[key]!r})"
+    return None
+
+
+def plan(cfg: TrainConfig, run_dir: Path) -> tuple[str, Any]:
+    """What a study's job does in `run_dir`: ("done", results) when the run is finished (kept or
+    in its training folder), ("resume", run_dir) after a checkpoint, else ("fresh", run_dir).
+    A ValueError, before anything is written, when a finished run was made with another config."""
+    for where in (kept_dir(cfg), run_dir):
+        path = where / "results.json"
+        if path.is_file():
+            results = json.loads(path.read_text())
+            wrong = disagreement(results.get("config", {}), cfg)
+            if wrong:
+                raise ValueError(
+                    f"study {cfg.study.name!r}: {where} holds a finished run with {wrong}; move it aside "
+                    f"to train the study's run again")
+            return "done", results
+    if (run_dir / "checkpoints" / "last.pt").is_file():
+        from omegaconf import OmegaConf
+
+        saved = run_dir / "config.yaml"
+        wrong = disagreement(OmegaConf.to_container(OmegaConf.load(saved)), cfg) if saved.is_file() else None
+        if wrong:
+            raise ValueError(f"study {cfg.study.name!r}: {run_dir} holds a stopped run with {wrong}; move it "
+                             f"aside to train the study's run again")
+        return "resume", run_dir
+    if run_dir.is_dir() and any(run_dir.iterdir()):
+        # Stopped before its first checkpoint: nothing to resume, and a fresh run refuses a folder that
+        # holds files. Set it aside (not deleted: its log and config stay readable).
+        aside = run_dir.with_name(f"{run_dir.name}.incomplete-{time.strftime('%Y%m%d-%H%M%S')}")
+        run_dir.rename(aside)
+        print(f"{run_dir} had no checkpoint: moved to {aside}, starting afresh", flush=True)
+    return "fresh", run_dir
+
+
+def keep(run_dir: Path, dest: Path) -> None:
+    """The small artefacts of a finished run, for the repository: no replay-buffer checkpoint and
+    no TensorBoard log. Written beside `dest` and renamed into place, so a kept run is whole."""
+    tmp = dest.with_name(f".{dest.name}.keeping")
+    shutil.rmtree(tmp, ignore_errors=True)
+    (tmp / "checkpoints").mkdir(parents=True)
+    for f in KEPT_FILES:
+        if (run_dir / f).is_file():
+            shutil.copy2(run_dir / f, tmp / f)
+    shutil.copy2(run_dir / "checkpoints" / "policy.pt", tmp / "checkpoints" / "policy.pt")
+    if (run_dir / "figures").is_dir():
+        shutil.copytree(run_dir / "figures", tmp / "figures")
+    if dest.exists():
+        shutil.rmtree(dest)
+    tmp.rename(dest)
+
+
+def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Path]) -> list[str]:
+    """Keeps the study's finished runs that are not kept yet, then writes its report and page.
+    Returns the names of the runs it kept."""
+    from . import report
+
+    out = results_dir / name
+    newly = []
+    for results in sorted((runs_dir / name).glob("*/results.json")):
+        run = results.parent
+        if not (out / run.name / "results.json").is_file():
+            out.mkdir(parents=True, exist_ok=True)
+            keep(run, out / run.name)
+            newly.append(run.name)
+    if (out).is_dir() and any(out.glob("*/results.json")):
+        report.write_study(name, out, page_dir / f"{name}.md" if page_dir else None)
+    return newly
+
+
+try:  # Hydra's callback API (hydra-core >= 1.1)
+    from hydra.experimental.callback import Callback
+except ImportError:  # pragma: no cover
+    Callback = object
+
+
+class StudyCallback(Callback):
+    """After a study's multirun (every launcher: basic, joblib, submitit): keep and report."""
+
+    def on_multirun_end(self, config, **kwargs) -> None:
+        s = config.study
+        if s.name is None:
+            return
+        newly = collect(s.name, Path(s.runs_dir), Path(s.results_dir), Path(s.page) if s.page else None)
+        print(f"study {s.name}: kept {len(newly)} new run(s) in {Path(s.results_dir) / s.name}"
+              + (f"; page {Path(s.page) / (s.name + '.md')}" if s.page else ""))
+
+
+__all__ = ["plan", "keep", "collect", "disagreement", "StudyCallback"]

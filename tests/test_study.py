@@ -1,0 +1,106 @@
+"""Studies (cppomdp_rl/study.py): one command runs, keeps and reports; a re-run trains nothing;
+every committed study page is what `report` generates from the committed runs."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from _pipeline import cli, compose_cfg, tree_digest
+
+from cppomdp_rl.study import disagreement, plan
+from cppomdp_rl.study_page import study_page
+
+REPO = Path(__file__).resolve().parent.parent
+STUDIES = sorted(p.stem for p in (REPO / "conf" / "study").glob("*.yaml"))
+SMOKE = ("budget=smoke", "+experiment=cjcc_debris", "env.K_p=2", "env.eta=0", "study.runs_dir=runs",
+         "study.results_dir=results", "study.page=pages")
+
+
+study_cfg = compose_cfg  # the validated config `python -m cppomdp_rl <overrides>` runs
+
+
+def test_kp_eta_smoke_study_end_to_end_then_trains_nothing(tmp_path):
+    p = cli("-m", "+study=kp_eta", *SMOKE, cwd=tmp_path, timeout=600)
+    assert p.returncode == 0, p.stderr[-3000:]
+    run = "cjcc_debris_Kp2_eta0.0_s0"
+    kept = tmp_path / "results" / "kp_eta" / run
+    assert (tmp_path / "runs" / "kp_eta" / run / "checkpoints" / "last.pt").is_file()  # trained there
+    assert sorted(f.name for f in kept.iterdir()) == ["checkpoints", "config.yaml", "figures", "n_step_test.npy",
+                                                      "results.json", "training_curves.npz"]
+    assert [f.name for f in (kept / "checkpoints").iterdir()] == ["policy.pt"]  # no replay buffers
+    page = (tmp_path / "pages" / "kp_eta.md").read_text()
+    assert f"| {run} | cjcc_debris |" in page and "`env.K_p=2`" in page
+    assert page == study_page("kp_eta", tmp_path / "results" / "kp_eta", tmp_path / "pages" / "kp_eta.md")
+
+    # Again, with no training folder left (a fresh clone holds only the kept runs): nothing trains.
+    before = tree_digest(tmp_path / "results")
+    p = cli("-m", "+study=kp_eta", *SMOKE, "study.runs_dir=elsewhere", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr[-3000:]
+    assert f"kp_eta/{run}: already done" in p.stdout
+    assert not (tmp_path / "elsewhere" / "kp_eta" / run).exists()
+    assert tree_digest(tmp_path / "results") == before
+
+    # The same run name with another config is refused, naming the key; nothing is overwritten.
+    p = cli("-m", "+study=kp_eta", *SMOKE, "budget.robot_episodes=32", cwd=tmp_path)
+    assert p.returncode == 2
+    assert "budget.robot_episodes=16 (the study: 32)" in p.stderr and f"results/kp_eta/{run} holds" in p.stderr
+    assert tree_digest(tmp_path / "results") == before
+
+
+def test_plan_resumes_after_a_checkpoint_and_sets_aside_a_run_without_one(tmp_path):
+    cfg = study_cfg("+study=kp_eta", *SMOKE[:4], f"study.results_dir={tmp_path / 'kept'}")
+    run_dir = tmp_path / "runs" / cfg.study.run
+    assert plan(cfg, run_dir) == ("fresh", run_dir)
+    (run_dir / "tensorboard").mkdir(parents=True)  # stopped before its first checkpoint
+    assert plan(cfg, run_dir) == ("fresh", run_dir)
+    assert not run_dir.exists() and len(list((tmp_path / "runs").glob(f"{cfg.study.run}.incomplete-*"))) == 1
+    (run_dir / "checkpoints").mkdir(parents=True)
+    (run_dir / "checkpoints" / "last.pt").write_bytes(b"")
+    assert plan(cfg, run_dir) == ("resume", run_dir)
+    (run_dir / "config.yaml").write_text("env:\n  eta: 2.0\n")  # a stopped run of another config
+    with pytest.raises(ValueError, match=r"env.eta=2.0 \(the study: 0.0\)"):
+        plan(cfg, run_dir)
+
+
+def test_disagreement_ignores_keys_the_record_lacks_and_keys_that_compute_nothing():
+    cfg = study_cfg("+study=learner_study", "+study/learner_study=oc_eps05")
+    recorded = {"robot": {"eps_end": 0.05, "eps_fraction": 0.5}, "threads": 7, "study": {"run": "x"}}
+    assert disagreement(recorded, cfg) is None
+    assert disagreement({"robot": {"eps_end": 0.1}}, cfg) == "robot.eps_end=0.1 (the study: 0.05)"
+
+
+@pytest.mark.parametrize("study", [s for s in STUDIES if (REPO / "conf" / "study" / s).is_dir()])
+def test_every_variant_composes_validates_and_is_named_by_its_file(study):
+    for variant in sorted((REPO / "conf" / "study" / study).glob("*.yaml")):
+        cfg = study_cfg(f"+study={study}", f"+study/{study}={variant.stem}")
+        assert cfg.study.name == study and cfg.study.run == variant.stem
+
+
+@pytest.mark.parametrize("study", [s for s in STUDIES if (REPO / "experiments" / "results" / s).is_dir()])
+def test_committed_study_page_is_what_report_generates(study):
+    root, page = REPO / "experiments" / "results" / study, REPO / "docs" / "results" / f"{study}.md"
+    assert page.read_text() == study_page(study, root, page), \
+        f"{page} is stale: run `python -m cppomdp_rl.report --study {study}`"
+    runs = {p.parent.name for p in root.glob("*/results.json")}
+    variants = {v.stem for v in (REPO / "conf" / "study" / study).glob("*.yaml")}
+    if variants:  # each kept run is one of the study's variants, and each variant is kept
+        assert runs == variants
+    for name in runs:
+        recorded = json.loads((root / name / "results.json").read_text())["config"]
+        over = [f"+study/{study}={name}"] if variants else [f"+experiment={recorded['experiment']}",
+                                                            *sweep_overrides(study, recorded)]
+        cfg = study_cfg(f"+study={study}", *over)
+        assert disagreement(recorded, cfg) is None, f"{study}/{name}: a re-run would not skip it"
+
+
+def sweep_overrides(study: str, recorded: dict) -> list[str]:
+    """The recorded values of the keys a cartesian study sweeps (its hydra.sweeper.params), and the seed."""
+    from omegaconf import OmegaConf
+
+    from cppomdp_rl.report import flatten
+
+    params = OmegaConf.load(REPO / "conf" / "study" / f"{study}.yaml").hydra.sweeper.params
+    flat = flatten(recorded)
+    return [f"{k}={flat[k]}" for k in params if not k.startswith("+")] + [f"seed={recorded['seed']}"]

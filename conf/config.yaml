@@ -5,6 +5,7 @@ defaults:
   - learner@robot: dqn    # conf/learner/dqn.yaml mirrors cppomdp_rl/learners/dqn.py
   - learner@sensors: dqn
   - scenario: muling
+  - link: ideal           # env.link: ideal (the paper), erasure or gilbert_elliott; env.link.delay
   - strategy: cjcc        # after the learners: a strategy may tune them (djcc does)
   - budget: fast          # last: a budget may override robot.* / sensors.* (smoke, paper)
   - override hydra/job_logging: stdout

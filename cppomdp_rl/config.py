@@ -158,14 +158,14 @@ def check_device(device: str, key: str = "device") -> None:
             raise ValueError(f"{key}={device!r} is invalid: this machine has {count} CUDA device(s); use device=cpu")
 
 
-def flat_dict(cfg: TrainConfig) -> dict:
-    """Flattened `section.key` → value, for TensorBoard hparams and the multirun report."""
+def flat_dict(cfg, prefix: str = "") -> dict:
+    """Flattened `section.key` → value (nested sections too: env.link.p), for TensorBoard hparams,
+    the run's identity and the multirun report."""
     out = {}
     for f in fields(cfg):
         v = getattr(cfg, f.name)
         if hasattr(v, "__dataclass_fields__"):
-            for g in fields(v):
-                out[f"{f.name}.{g.name}"] = getattr(v, g.name)
+            out.update(flat_dict(v, f"{prefix}{f.name}."))
         else:
-            out[f.name] = v
+            out[f"{prefix}{f.name}"] = v
     return out

@@ -7,8 +7,9 @@ Every number the paper or SPEC.md fixes lives here with its default; `validate()
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 
+from .channels.link import LinkConfig
 from .grid import drift_cdf
 
 TASKS = ("debris", "muling")
@@ -52,6 +53,7 @@ class EnvConfig:
     drift_power: float = 2.0  # P(z') ∝ (N - |z' - z|)^drift_power for openings and targets
     aoi_cap: int = 0  # AoI value that stands for "never seen"; 0 means K
     robot_cell_stays_free: bool = True  # a moving wall never closes over the robot's own cell
+    link: LinkConfig = field(default_factory=LinkConfig)  # loss and delay under the channel (channels/link.py)
 
     @property
     def C(self) -> int:
@@ -79,6 +81,12 @@ class EnvConfig:
         unknown = sorted(set(kwargs) - known)
         if unknown:
             raise ValueError(f"unknown env config key(s) {unknown}; known keys: {sorted(known)}")
+        if isinstance(kwargs.get("link"), dict):  # link={"model": "erasure", "p": 0.2}
+            link_keys = {f.name for f in fields(LinkConfig)}
+            unknown = sorted(set(kwargs["link"]) - link_keys)
+            if unknown:
+                raise ValueError(f"unknown env.link key(s) {unknown}; known keys: {sorted(link_keys)}")
+            kwargs["link"] = LinkConfig(**kwargs["link"])
         return cls(**kwargs).validate()
 
     def validate(self) -> "EnvConfig":
@@ -110,4 +118,6 @@ class EnvConfig:
         drift_cdf(self.N, self.drift_power)  # the dynamics' table itself must be finite (N**drift_power)
         need(isinstance(self.aoi_cap, int) and 0 <= self.aoi_cap <= 255, "aoi_cap", "an integer in [0, 255] (0 means K)")
         need(self.aoi_max <= 255, "K", "<= 255 unless aoi_cap is set (AoI is stored as uint8)")
+        need(isinstance(self.link, LinkConfig), "link", "an env.link config (channels/link.py)")
+        self.link.validate(self.channel, self.K)
         return self

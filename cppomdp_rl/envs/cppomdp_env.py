@@ -24,6 +24,10 @@ slot of the window carries the robot's reward, except for the colliders, who get
 0 for the rest of that window. Summed over a window it is exactly SPEC's value;
 `SensorDecisionEnv` does that sum for sensor training.
 
+The link under the channel (env.link, channels/link.py) may lose or delay the delivered blocks;
+the default is the paper's ideal link, and the episode keys `lost` and `delayed` exist only with
+another one.
+
 Observations are uint8: 2.3 kB per robot observation instead of 9.2 kB in float32, which is what
 bounds both the step and the replay buffer; networks convert and normalise on the way in.
 
@@ -42,10 +46,14 @@ from torchrl.envs import EnvBase
 
 from . import fused
 from .channels import CHANNELS
+from .channels.link import Link
 from .config import EnvConfig
 from .grid import FREE, OBSTACLE, UNKNOWN, Grid
 from .scenarios import SCENARIOS
 from .scenarios.base import same_cell
+
+LINK_SEED = 0x4C494E4B  # the link's generator: the env's seed XOR this
+
 
 class CPPOMDPEnv(EnvBase):
     batch_locked = True
@@ -53,7 +61,7 @@ class CPPOMDPEnv(EnvBase):
     # The state tensors a slot replaces (plain tensors, never parameters, buffers or modules). Setting
     # them bypasses nn.Module.__setattr__'s registry lookups: ~13 sets a slot, ~50 us at B = 4096.
     _SLOT_STATE = frozenset({"pos", "vessel", "k", "map", "obs", "terminated", "truncated", "window_collided",
-                             "ep_return", "ep_tx", "ep_coll", "ep_deliv"})
+                             "ep_return", "ep_tx", "ep_coll", "ep_deliv", "ep_lost", "ep_delayed"})
 
     def __setattr__(self, name, value):
         if name in CPPOMDPEnv._SLOT_STATE:
@@ -77,7 +85,7 @@ class CPPOMDPEnv(EnvBase):
         if not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs={num_envs!r} is invalid: must be an integer >= 1")
         # Before any work: a bad value raises here. The fused step knows only the built-in classes.
-        builtin = fused.supports(SCENARIOS[cfg.task], CHANNELS[cfg.channel])
+        builtin = fused.supports(SCENARIOS[cfg.task], CHANNELS[cfg.channel], cfg.link)
         backend = fused.resolve(backend, device, builtin)
         super().__init__(batch_size=torch.Size([num_envs]), device=torch.device(device))
         self.cfg, self.B, self.backend = cfg, num_envs, backend
@@ -86,9 +94,13 @@ class CPPOMDPEnv(EnvBase):
         self.grid = Grid(cfg.N, cfg.blocks_per_side, cfg.v_l, dev)
         self.scenario = SCENARIOS[cfg.task](cfg, self.grid, num_envs)
         self.channel = CHANNELS[cfg.channel](cfg, self.grid, num_envs)
+        self.link = Link(cfg.link, num_envs, cfg.block**2, dev) if cfg.link.active else None  # None: ideal
         self.G = cfg.n_sensors
         self.rng = torch.Generator(device=dev)
-        self.rng.manual_seed(0 if seed is None else seed)
+        # The link draws from a generator of its own: a lossy link leaves the world's random draws
+        # (starts, drift) as they are, so runs that differ only in env.link see the same maps.
+        self.link_rng = torch.Generator(device=dev)
+        self._set_seed(seed)
         self.record_heatmaps = record_heatmaps
         self._alloc_state()
         self.reset_heatmaps()
@@ -114,6 +126,7 @@ class CPPOMDPEnv(EnvBase):
         self.window_collided = z(B, G, dtype=torch.bool)
         self.ep_return = z(B, dtype=torch.float32)
         self.ep_tx, self.ep_coll, self.ep_deliv = z(B), z(B), z(B)
+        self.ep_lost, self.ep_delayed = z(B), z(B)  # the link's counters (episode keys only with a link)
         self._rows = torch.arange(B, device=dev)
         self._batch_B, self._batch_BG = torch.Size([B]), torch.Size([B, G])
         # Placeholders for the fused step's arguments a task does not have.
@@ -163,6 +176,7 @@ class CPPOMDPEnv(EnvBase):
                 n_step=count(), success=flag(B, 1), transmissions=count(), collisions=count(),
                 deliveries=count(), shape=(B,),
                 **{"return": Unbounded(shape=(B, 1), device=self.device)},
+                **({"lost": count(), "delayed": count()} if self.link is not None else {}),
             ),
             slot=count(),
             shape=(B,),
@@ -186,6 +200,7 @@ class CPPOMDPEnv(EnvBase):
     # ------------------------------------------------------------------ dynamics
     def _set_seed(self, seed: int | None):
         self.rng.manual_seed(0 if seed is None else int(seed))
+        self.link_rng.manual_seed((0 if seed is None else int(seed)) ^ LINK_SEED)
 
     def _next_obs(self, reset_rows: torch.Tensor | None = None) -> torch.Tensor:
         """A fresh observation buffer holding the belief and AoI carried over from the last slot:
@@ -231,6 +246,17 @@ class CPPOMDPEnv(EnvBase):
             belief[r, cells] = self.map[r, cells]
             aoi[r, cells] = 0
 
+    def _receive_late(self, obs: torch.Tensor, cells: torch.Tensor, values: torch.Tensor, age: int):
+        """A delayed block arrives: `cells` [B, m] (-1: none) show `values`, AoI `age`, where the
+        robot's information is no more recent (AoI >= age). The FOV is sensed after this."""
+        belief, aoi = obs[:, 0, 0], obs[:, 0, 1]
+        here = self.grid.cell_id(self.pos)[:, None]
+        safe = torch.where(cells >= 0, cells, here)  # the robot's own cell is sensed afterwards anyway
+        now_b, now_a = belief.gather(1, safe), aoi.gather(1, safe)
+        newer = (cells >= 0) & (now_a >= age)
+        belief.scatter_(1, safe, torch.where(newer, values, now_b))
+        aoi.scatter_(1, safe, torch.where(newer, torch.full_like(now_a, age), now_a))
+
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
         # What an earlier output may alias (observation buffer, k, counters, flags) is replaced, never
         # written in place; robot, vessel, map and task state are not aliased by any output.
@@ -256,6 +282,9 @@ class CPPOMDPEnv(EnvBase):
         self.scenario.visit(self.pos, mask)  # a target drawn on the robot's start cell is visited
         keep = ~mask
         self.k, self.ep_tx, self.ep_coll, self.ep_deliv = (t * keep for t in (self.k, self.ep_tx, self.ep_coll, self.ep_deliv))
+        if self.link is not None:
+            self.link.reset(rows, self.link_rng)
+            self.ep_lost, self.ep_delayed = self.ep_lost * keep, self.ep_delayed * keep
         self.ep_return = self.ep_return * keep
         self.terminated, self.truncated = self.terminated & keep, self.truncated & keep
         self.window_collided = self.window_collided & keep[:, None]
@@ -346,7 +375,17 @@ class CPPOMDPEnv(EnvBase):
         # 3. The channel, then the robot's own sensing.
         d = self.channel.deliver(sensor_action, comm)
         obs = self._next_obs()
-        self._sense_and_receive(obs, d.cells)
+        if self.link is None:
+            self._sense_and_receive(obs, d.cells)
+        else:  # loss and delay (channels/link.py)
+            cells, values, age, lost, sent = self.link.transmit(d.cells, d.block, comm, self.map, self.link_rng)
+            if values is not None:
+                self._receive_late(obs, cells, values, age)
+                cells = cells[:, :0]
+            self._sense_and_receive(obs, cells)
+            self.ep_lost = self.ep_lost + lost.long()
+            self.ep_delayed = self.ep_delayed + ((sent & ~lost).long() if self.cfg.link.delay else 0)
+            d.block = torch.where(lost, -1, d.block)  # the heatmap counts blocks that get through
         if not bool(live.all()):  # rare under a collector: done rows reset at once. They stay frozen.
             frozen = (~live).nonzero().squeeze(-1)
             obs[frozen, 0, :2] = self.obs[frozen, 0, :2]
@@ -359,7 +398,7 @@ class CPPOMDPEnv(EnvBase):
         self.ep_return = self.ep_return + reward
         self.ep_tx = self.ep_tx + d.transmissions * comm
         self.ep_coll = self.ep_coll + (comm & d.collided.any(-1)).long()
-        self.ep_deliv = self.ep_deliv + (d.block >= 0).long()
+        self.ep_deliv = self.ep_deliv + (d.block >= 0).long() + (lost.long() if self.link is not None else 0)
         self.terminated = self.terminated | success
         self.truncated = self.truncated | (live & ~success & (self.k >= cfg.K))
         if self.record_heatmaps:
@@ -428,6 +467,8 @@ class CPPOMDPEnv(EnvBase):
             "transmissions": self.ep_tx.unsqueeze(1), "collisions": self.ep_coll.unsqueeze(1),
             "deliveries": self.ep_deliv.unsqueeze(1),
         }
+        if self.link is not None:
+            episode["lost"], episode["delayed"] = self.ep_lost.unsqueeze(1), self.ep_delayed.unsqueeze(1)
         return td({
             "robot": td(robot, bB, dev, nested=False),
             "sensors": td(sensor, self._batch_BG, dev, nested=False),

@@ -56,7 +56,8 @@ def evaluate(
         robot = PLANNERS[robot](env)
     policy = TensorDictSequential(robot, sender)
     played = torch.zeros(num_envs, dtype=torch.long, device=env.device)
-    rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions")}
+    link = ("deliveries", "lost", "delayed") if env.link is not None else ()  # the link's counters
+    rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions", *link)}
     td = env.reset()
     with set_exploration_type(ExplorationType.DETERMINISTIC):
         while bool((played < quota).any()):
@@ -75,6 +76,9 @@ def evaluate(
             td = nxt.exclude("_reset")
     arr = {k: torch.cat(v).numpy().astype(float) for k, v in rows.items()}
     out = summarize(arr["n_step"], arr["success"], arr["transmissions"], arr["collisions"], env_cfg.K_p)
+    if link:  # deliveries the channel made, and of them lost on the link and delivered late
+        out.update({f"link_{k}": int(arr[k].sum()) for k in link})
+        out["link_loss_rate"] = out["link_lost"] / max(out["link_deliveries"], 1)
     heat = env.heatmaps()
     out["heatmap_visits"] = (heat["visits"] / heat["visits"].sum().clamp(min=1)).cpu().tolist()
     out["heatmap_blocks"] = (heat["blocks"] / heat["blocks"].sum().clamp(min=1)).cpu().tolist()

@@ -63,7 +63,8 @@ class ResumableTensorboardLogger(TensorboardLogger):
 def run_identity(cfg: TrainConfig) -> dict:
     """What a checkpoint must match to be resumed: experiment, strategy and a hash of every config
     key that fixes the trajectory (a checkpoint copied from another run, or an edited config.yaml)."""
-    fixed = {k: v for k, v in flat_dict(cfg).items() if k not in FREE_KEYS}
+    ideal = not cfg.env.link.active  # the paper's link: checkpoints from before env.link keep their identity
+    fixed = {k: v for k, v in flat_dict(cfg).items() if k not in FREE_KEYS and not (ideal and k.startswith("env.link."))}
     config = hashlib.sha256(json.dumps(fixed, sort_keys=True, default=str).encode()).hexdigest()
     return {"experiment": cfg.experiment, "strategy": cfg.strategy.name, "config_sha256": config}
 
@@ -285,6 +286,10 @@ class Trainer:
             "transmissions_per_comm_slot": ep.get("transmissions").float().sum() / comm,
             "collisions_per_comm_slot": ep.get("collisions").float().sum() / comm,
         }
+        if "lost" in ep.keys():  # a lossy or delayed link (env.link): its share of the channel's deliveries
+            sent = ep.get("deliveries").float().sum().clamp(min=1)
+            scalars["link_loss_rate"] = ep.get("lost").float().sum() / sent
+            scalars["link_delayed_rate"] = ep.get("delayed").float().sum() / sent
         for k, v in scalars.items():
             lg.log_scalar(f"{tag}/{k}", float(v), step=step)
         lg.log_scalar("train/n_step_mean", float(n.mean()), step=step)

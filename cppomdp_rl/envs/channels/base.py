@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import abc
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import torch
 
-from ..config import EnvConfig
-from ..grid import Grid
+if TYPE_CHECKING:  # envs/config.py imports channels/link.py: no import cycle at run time
+    from ..config import EnvConfig
+    from ..grid import Grid
 
 
 @dataclass

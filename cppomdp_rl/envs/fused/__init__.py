@@ -55,12 +55,14 @@ def load():
     return _module
 
 
-def supports(scenario_cls, channel_cls) -> bool:
-    """True for the scenario and channel classes step.cpp implements (a new one runs on 'torch')."""
+def supports(scenario_cls, channel_cls, link=None) -> bool:
+    """True for the scenario and channel classes step.cpp implements, over the ideal link (a new
+    class, or a lossy or delayed link, runs on 'torch')."""
     from ..channels import Centralized, Distributed, Oracle
     from ..scenarios import Debris, Muling
 
-    return scenario_cls in (Debris, Muling) and channel_cls in (Centralized, Distributed, Oracle)
+    ideal = link is None or not link.active
+    return scenario_cls in (Debris, Muling) and channel_cls in (Centralized, Distributed, Oracle) and ideal
 
 
 def resolve(backend: str, device, supported: bool = True) -> str:
@@ -72,7 +74,8 @@ def resolve(backend: str, device, supported: bool = True) -> str:
         if not on_cpu:
             raise ValueError(f"backend='fused' runs on the CPU only, not on device={str(device)!r}; use 'torch' or 'auto'")
         if not supported:
-            raise ValueError("backend='fused' implements only the built-in scenarios and channels; use 'torch' or 'auto'")
+            raise ValueError("backend='fused' implements only the built-in scenarios and channels over env.link's "
+                             "ideal link (model 'ideal', delay 0); use 'torch' or 'auto'")
         load()
         return "fused"
     if backend == "auto" and on_cpu and supported:

@@ -1,0 +1,24 @@
+# @package _global_
+# Does joint training still pay over an imperfect link? CJCC, CC and RC on both tasks, over the
+# ideal link, erasure p = 0.2 and 0.5, a bursty Gilbert-Elliott link with the mean loss of p = 0.2,
+# each with delay 0 and 2 slots (48 runs, laptop budget, seed 0):
+#   python -m cppomdp_rl -m +study=link hydra/launcher=local_parallel
+defaults:
+  - override /budget: laptop
+study:
+  name: link
+  run: ${experiment}_${env.link.model}_p${env.link.p}_d${env.link.delay}_s${seed}
+threads: 1
+progress: false
+hydra:
+  sweep:
+    dir: ${study.runs_dir}/${study.name}
+    subdir: ${study.run}
+  sweeper:
+    params:
+      +experiment: cjcc_debris,cc_debris,rc_debris,cjcc_muling,cc_muling,rc_muling
+      link: ideal,erasure,erasure_heavy,gilbert_elliott
+      env.link.delay: 0,2
+  callbacks:
+    study:
+      _target_: cppomdp_rl.study.StudyCallback

@@ -11,10 +11,9 @@ defaults:
   - override hydra/job_logging: stdout
   - _self_
 
+# Defaults are written once, in the schema (cppomdp_rl/config.py: seed 0, device cpu, env_backend
+# auto, ...); this file only composes the groups and ties the run's name and channel to them.
 experiment: ${strategy.name}_${env.task}
-seed: 0
-device: cpu
-env_backend: auto         # the simulator's step: fused (C++, CPU), torch (tensor ops, any device) or auto
 env:
   channel: ${strategy.channel}
 

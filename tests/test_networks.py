@@ -100,3 +100,20 @@ def test_grouped_buoy_convolutions_equal_torchrl_vmap(arch):
         g1 = torch.autograd.grad(grouped.square().sum(), net.conv.params[key], retain_graph=True)[0]
         g2 = torch.autograd.grad(vmapped.square().sum(), net.conv.params[key], retain_graph=True)[0]
         assert torch.allclose(g1, g2, atol=1e-4 * g2.abs().max()), key
+
+
+@pytest.mark.parametrize("arch", ["tiled", "table1", "text"])
+def test_dense_per_buoy_convolutions_on_the_cpu_equal_the_grouped_one(arch, monkeypatch):
+    """On the CPU the buoys' ConvNets run as G dense convolutions: the grouped path's outputs to the
+    last bit (the same oneDNN kernel per group), and its gradients."""
+    torch.manual_seed(0)
+    net = SensorQNet(arch, 9, 2, aoi_max=100, width=8)
+    x = net.scale(torch.randint(0, 4, (7, 9, 5, 12, 12), dtype=torch.uint8))
+    dense = net.conv(x)
+    monkeypatch.setattr(type(net.conv), "dense_on_cpu", False)
+    grouped = net.conv(x)
+    assert torch.allclose(dense, grouped, atol=1e-6)
+    for key in (("0", "weight"), ("4", "bias")):
+        g1 = torch.autograd.grad(dense.square().sum(), net.conv.params[key], retain_graph=True)[0]
+        g2 = torch.autograd.grad(grouped.square().sum(), net.conv.params[key], retain_graph=True)[0]
+        assert torch.allclose(g1, g2, atol=1e-5 * g2.abs().max()), key

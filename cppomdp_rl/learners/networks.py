@@ -111,13 +111,20 @@ class RobotQNet(Precision, nn.Sequential):
 
 class GroupedMultiAgentConvNet(MultiAgentConvNet):
     """TorchRL's MultiAgentConvNet (same parameters, same state dict, same outputs) whose G
-    per-agent ConvNets run as one grouped convolution per layer, in NHWC layout.
+    per-agent ConvNets run without vmap: on a CPU as G dense NHWC convolutions per layer, elsewhere
+    as one grouped convolution per layer.
 
     Written because MultiAgentConvNet vmaps the agents' ConvNet, and on a CPU the vmapped
     convolution is ~3x slower than a grouped one (9 buoys, batch 200, width 32: 90 ms against
-    31 ms a forward). Shared or centralized variants, and layers other than zero-padded Conv2d,
-    activations and the final SquashDims, fall back to the parent's vmap.
+    31 ms a forward). oneDNN's grouped NHWC kernel is in turn slower than G dense calls of its
+    ordinary one (9 buoys, width 32, one thread: acting on 256 grids 185-190 ms against 306-349 ms,
+    forward + backward on 128 samples 284-302 ms against 375-454 ms; the same outputs to the last
+    bit), hence the loop over the G weight sets on the CPU. Shared or centralized variants, and
+    layers other than zero-padded Conv2d, activations and the final SquashDims, fall back to the
+    parent's vmap.
     """
+
+    dense_on_cpu = True  # False: the grouped convolution on every device (tests compare the two)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -129,6 +136,8 @@ class GroupedMultiAgentConvNet(MultiAgentConvNet):
         if inputs.dim() < 5 or not self.groupable:
             return super().forward(inputs)
         G, lead = self.n_agents, inputs.shape[:-4]
+        if self.dense_on_cpu and inputs.device.type == "cpu":
+            return self._dense(inputs.reshape(-1, *inputs.shape[-4:])).reshape(*lead, G, -1)
         x = inputs.reshape(-1, G * inputs.shape[-3], *inputs.shape[-2:]).contiguous(memory_format=torch.channels_last)
         for i, layer in enumerate(self._empty_net):
             if isinstance(layer, nn.Conv2d):
@@ -140,6 +149,22 @@ class GroupedMultiAgentConvNet(MultiAgentConvNet):
             else:
                 x = layer(x)
         return x.reshape(*lead, G, -1)
+
+    def _dense(self, inputs: torch.Tensor) -> torch.Tensor:
+        """[b, G, C, H, W] -> [b, G, features]: each agent's ConvNet as dense NHWC convolutions."""
+        outs = []
+        for g in range(self.n_agents):  # G weight sets, each a dense convolution (see the class docstring)
+            x = inputs[:, g].contiguous(memory_format=torch.channels_last)
+            for i, layer in enumerate(self._empty_net):
+                if isinstance(layer, nn.Conv2d):
+                    x = nn.functional.conv2d(x, self.params[str(i), "weight"][g], self.params[str(i), "bias"][g],
+                                             layer.stride, layer.padding, layer.dilation)
+                elif isinstance(layer, SquashDims):
+                    x = x.reshape(x.shape[0], -1)
+                else:
+                    x = layer(x)
+            outs.append(x)
+        return torch.stack(outs, 1)
 
 
 def _conv_kwargs(arch: str, in_ch: int, N: int, block: int = 4, width: int = 64) -> tuple[dict, int]:

@@ -163,7 +163,10 @@ def main(argv=None) -> int:
         ap.error("give a directory or --study NAME")
     try:
         if a.study:
-            root, page = Path("experiments/results") / a.study, Path("docs/results") / f"{a.study}.md"
+            from .config import StudyConfig
+
+            where = StudyConfig()  # the default folders a study keeps its runs and its page in
+            root, page = Path(where.results_dir) / a.study, Path(where.page) / f"{a.study}.md"
             write_study(a.study, root, page)
             print(f"wrote {root}/report.csv, {root}/report.png and {page}")
             return 0

@@ -40,15 +40,23 @@ def kept_dir(cfg: TrainConfig) -> Path:
     return Path(cfg.study.results_dir) / cfg.study.name / cfg.study.run
 
 
-def disagreement(recorded: dict, cfg: TrainConfig) -> Optional[str]:
-    """The first config key on which a finished run's recorded config and `cfg` differ, as
-    'key=recorded (study: wanted)'; None when they agree on every key the record holds."""
-    wanted = flatten(asdict(cfg))
+def differences(recorded: dict, wanted: dict) -> dict:
+    """{key: (recorded value, wanted value)} over the keys a recorded config holds and the flattened
+    `wanted` config has, where they differ (keys that compute nothing and study.* left out), sorted."""
+    out = {}
     for key, value in sorted(flatten(recorded).items()):
         if key in NOT_COMPARED or key.startswith("study.") or key not in wanted:
             continue
         if value != wanted[key]:
-            return f"{key}={value!r} (the study: {wanted[key]!r})"
+            out[key] = (value, wanted[key])
+    return out
+
+
+def disagreement(recorded: dict, cfg: TrainConfig) -> Optional[str]:
+    """The first config key on which a finished run's recorded config and `cfg` differ, as
+    'key=recorded (study: wanted)'; None when they agree on every key the record holds."""
+    for key, (value, want) in differences(recorded, flatten(asdict(cfg))).items():
+        return f"{key}={value!r} (the study: {want!r})"
     return None
 
 
@@ -75,13 +83,18 @@ def plan(cfg: TrainConfig, run_dir: Path) -> tuple[str, Any]:
             raise ValueError(f"study {cfg.study.name!r}: {run_dir} holds a stopped run with {wrong}; move it "
                              f"aside to train the study's run again")
         return "resume", run_dir
-    if run_dir.is_dir() and any(run_dir.iterdir()):
-        # Stopped before its first checkpoint: nothing to resume, and a fresh run refuses a folder that
-        # holds files. Set it aside (not deleted: its log and config stay readable).
+    set_aside_unstarted(run_dir)
+    return "fresh", run_dir
+
+
+def set_aside_unstarted(run_dir: Path) -> None:
+    """A run folder that holds files but no checkpoint (stopped before its first one): nothing to
+    resume, and a fresh run refuses a folder that holds files. Set it aside, not deleted: its log and
+    config stay readable."""
+    if run_dir.is_dir() and any(run_dir.iterdir()) and not (run_dir / "checkpoints" / "last.pt").is_file():
         aside = run_dir.with_name(f"{run_dir.name}.incomplete-{time.strftime('%Y%m%d-%H%M%S')}")
         run_dir.rename(aside)
         print(f"{run_dir} had no checkpoint: moved to {aside}, starting afresh", flush=True)
-    return "fresh", run_dir
 
 
 def keep(run_dir: Path, dest: Path) -> None:
@@ -137,4 +150,4 @@ class StudyCallback(Callback):
               + (f"; page {Path(s.page) / (s.name + '.md')}" if s.page else ""))
 
 
-__all__ = ["plan", "keep", "collect", "disagreement", "StudyCallback"]
+__all__ = ["plan", "keep", "collect", "differences", "disagreement", "set_aside_unstarted", "StudyCallback"]

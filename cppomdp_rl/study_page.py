@@ -16,7 +16,6 @@ from pathlib import Path
 from .report import flatten
 
 CONF = Path(__file__).resolve().parent.parent / "conf"
-NOT_SHOWN = ("resume", "progress", "threads", "figures", "env_backend", "experiment")
 FROM_EXPERIMENT = ("strategy.", "env.channel", "env.task")  # fixed by the experiment column
 
 
@@ -39,14 +38,12 @@ def reference(study: str, experiment: str) -> dict:
 
 
 def overrides(recorded: dict, ref: dict) -> dict:
-    """The keys on which a run's recorded config differs from `ref`: {key: value}."""
-    out = {}
-    for key, value in sorted(flatten(recorded).items()):
-        if key in NOT_SHOWN or key.startswith("study.") or key.startswith(FROM_EXPERIMENT) or key not in ref:
-            continue
-        if value != ref[key]:
-            out[key] = value
-    return out
+    """The keys on which a run's recorded config differs from `ref`: {key: value} (the comparison a
+    re-run makes, cppomdp_rl/study.py, less what the experiment column already says)."""
+    from .study import differences
+
+    return {k: v for k, (v, _) in differences(recorded, ref).items()
+            if k != "experiment" and not k.startswith(FROM_EXPERIMENT)}
 
 
 def cell(diff: dict, skip: tuple = ()) -> str:

@@ -26,7 +26,6 @@ import csv
 import json
 import os
 import platform
-import shutil
 import subprocess
 import sys
 import time
@@ -34,6 +33,8 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
+
+from cppomdp_rl.study import keep as keep_run, set_aside_unstarted
 
 HERE = Path(__file__).resolve().parent
 STRATEGIES = ("oc", "cjcc", "djcc", "cc", "rc")
@@ -61,12 +62,7 @@ def run_setting(name: str, seed: int, budget: str, extra: list[str], threads: in
     run_dir = run_dir_of(name, seed, runs)
     if finished(name, seed, runs):
         return run_dir
-    if run_dir.is_dir() and not (run_dir / "checkpoints" / "last.pt").is_file():
-        # Stopped before its first checkpoint: nothing to resume, and a fresh run refuses a folder
-        # that holds files. Set it aside (not deleted: its log and config stay readable).
-        aside = run_dir.with_name(f"{run_dir.name}.incomplete-{time.strftime('%Y%m%d-%H%M%S')}")
-        run_dir.rename(aside)
-        print(f"{run_dir} had no checkpoint: moved to {aside}, starting afresh", flush=True)
+    set_aside_unstarted(run_dir)
     if (run_dir / "checkpoints" / "last.pt").is_file():  # interrupted: continue where it stopped
         cmd = [sys.executable, "-m", "cppomdp_rl", f"resume={run_dir}", "progress=false", f"threads={threads}"]
     else:
@@ -85,15 +81,7 @@ def run_setting(name: str, seed: int, budget: str, extra: list[str], threads: in
 
 def keep(run_dir: Path, out: Path) -> None:
     """The small artefacts of a run, for the repository (not the replay-buffer checkpoint)."""
-    dest = out / "runs" / run_dir.name
-    dest.mkdir(parents=True, exist_ok=True)
-    for f in ("config.yaml", "results.json", "n_step_test.npy", "training_curves.npz"):
-        if (run_dir / f).is_file() or f != "training_curves.npz":  # older runs have no training curves
-            shutil.copy2(run_dir / f, dest / f)
-    (dest / "checkpoints").mkdir(exist_ok=True)
-    shutil.copy2(run_dir / "checkpoints" / "policy.pt", dest / "checkpoints" / "policy.pt")
-    if (run_dir / "figures").is_dir():
-        shutil.copytree(run_dir / "figures", dest / "figures", dirs_exist_ok=True)
+    keep_run(run_dir, out / "runs" / run_dir.name)
 
 
 def summarize(settings: list[tuple[str, str, int]], out: Path) -> None:

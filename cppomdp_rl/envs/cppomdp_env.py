@@ -375,6 +375,7 @@ class CPPOMDPEnv(EnvBase):
         # 3. The channel, then the robot's own sensing.
         d = self.channel.deliver(sensor_action, comm)
         obs = self._next_obs()
+        got_through = d.block  # the blocks the heatmap counts: all the channel delivered, less the lost
         if self.link is None:
             self._sense_and_receive(obs, d.cells)
         else:  # loss and delay (channels/link.py)
@@ -385,7 +386,7 @@ class CPPOMDPEnv(EnvBase):
             self._sense_and_receive(obs, cells)
             self.ep_lost = self.ep_lost + lost.long()
             self.ep_delayed = self.ep_delayed + ((sent & ~lost).long() if self.cfg.link.delay else 0)
-            d.block = torch.where(lost, -1, d.block)  # the heatmap counts blocks that get through
+            got_through = torch.where(lost, -1, d.block)
         if not bool(live.all()):  # rare under a collector: done rows reset at once. They stay frozen.
             frozen = (~live).nonzero().squeeze(-1)
             obs[frozen, 0, :2] = self.obs[frozen, 0, :2]
@@ -398,12 +399,12 @@ class CPPOMDPEnv(EnvBase):
         self.ep_return = self.ep_return + reward
         self.ep_tx = self.ep_tx + d.transmissions * comm
         self.ep_coll = self.ep_coll + (comm & d.collided.any(-1)).long()
-        self.ep_deliv = self.ep_deliv + (d.block >= 0).long() + (lost.long() if self.link is not None else 0)
+        self.ep_deliv = self.ep_deliv + (d.block >= 0).long()
         self.terminated = self.terminated | success
         self.truncated = self.truncated | (live & ~success & (self.k >= cfg.K))
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(grid.cell_id(self.pos[live]), minlength=cfg.N**2)
-            self.heat_blocks += torch.bincount(d.block[d.block >= 0], minlength=cfg.C)
+            self.heat_blocks += torch.bincount(got_through[got_through >= 0], minlength=cfg.C)
 
         return self._observe(reward[:, None], sensor_reward[..., None])
 

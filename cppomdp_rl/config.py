@@ -129,6 +129,15 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     cfg.env.validate()
     cfg.robot.validate("robot", n_actions=4)
     cfg.sensors.validate("sensors", n_actions=cfg.env.sensor_actions)
+    sn = cfg.sensors
+    for key, value, default in (("learner", sn.learner, "independent"), ("credit", sn.credit, "window")):
+        need(s.learn_sensors or value == default, f"sensors.{key}", value,
+             f"{default!r} with strategy.name={s.name!r}, whose sensors do not learn")
+    if sn.credit == "difference":  # the counterfactual silences one buoy, over a link without draws
+        need(cfg.env.channel == "distributed", "sensors.credit", sn.credit,
+             f"'window' with env.channel={cfg.env.channel!r} ('difference' silences one buoy: distributed only)")
+        need(not cfg.env.link.active, "sensors.credit", sn.credit,
+             f"'window' with env.link.model={cfg.env.link.model!r} ('difference' replays the ideal link only)")
     for key in ("robot_episodes", "n_test", "num_envs", "frames_per_env", "checkpoint_every", "eval_envs"):
         need(getattr(b, key) >= 1, f"budget.{key}", getattr(b, key), ">= 1")
     need(b.planner_n_test >= 0, "budget.planner_n_test", b.planner_n_test, ">= 0 (0 means n_test)")

@@ -156,6 +156,32 @@ class CPPOMDPEnv(EnvBase):
     def done(self) -> torch.Tensor:
         return self.terminated | self.truncated
 
+    # The per-grid state a slot reads, beside the scenario's STATE (the random generators are not
+    # in it: a replay draws from its own, see SensorDecisionEnv's difference credit).
+    _GRID_STATE = ("pos", "vessel", "k", "map", "obs", "terminated", "truncated", "window_collided",
+                   "ep_return", "ep_tx", "ep_coll", "ep_deliv")
+
+    def snapshot(self, rows: torch.Tensor) -> dict[str, torch.Tensor]:
+        """Copies of the state of grids `rows` (a LongTensor, repeats allowed), for `restore` into an
+        env with one grid per entry: a replay of those grids from this slot on."""
+        if self.link is not None:
+            raise ValueError("a snapshot covers the ideal link only: env.link keeps state of its own")
+        state = {name: getattr(self, name)[rows] for name in self._GRID_STATE}
+        state.update({f"scenario.{name}": getattr(self.scenario, name)[rows] for name in self.scenario.STATE})
+        return state
+
+    def restore(self, state: dict[str, torch.Tensor]) -> TensorDict:
+        """Sets every grid's state from a `snapshot` of as many grids; returns their observation."""
+        n = state["pos"].shape[0]
+        if n != self.B or set(state) != {*self._GRID_STATE, *(f"scenario.{s}" for s in self.scenario.STATE)}:
+            raise ValueError(f"a snapshot of {n} grids with keys {sorted(state)} does not fit this env of {self.B}")
+        for name, value in state.items():
+            if name.startswith("scenario."):
+                setattr(self.scenario, name[len("scenario."):], value.clone())
+            else:
+                setattr(self, name, value.clone())
+        return self._wrap()
+
     # ------------------------------------------------------------------ specs
     def _make_specs(self):
         B, N, G, cfg = self.B, self.cfg.N, self.G, self.cfg

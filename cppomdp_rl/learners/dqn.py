@@ -24,6 +24,7 @@ from ..envs.config import EnvConfig
 from .networks import ARCHITECTURES, PRECISIONS, SensorQNet, robot_qnet
 
 GROUPS = ("robot", "sensors")
+LEARNERS = ("independent", "vdn", "qmix")
 
 
 @dataclass
@@ -50,6 +51,11 @@ class DQNConfig:
     max_grad_norm: float = 10.0
     reset_between_rounds: bool = False  # the paper's curves reset the networks every round
     clear_buffer_each_phase: bool = True  # the other group changed: old transitions are stale
+    # Sensors only (learners/mixers.py, envs/sensor_decision_env.py): "independent" (the paper: one
+    # DQN per buoy), or a joint value mixed from the buoys' ("vdn", "qmix") fitted to the team reward.
+    learner: str = "independent"
+    credit: str = "window"  # an independent buoy's reward: "window" (SPEC) or "difference"
+    mixing_embed_dim: int = 32  # qmix: the mixer's hidden width
 
     def validate(self, name: str, n_actions: int | None = None) -> "DQNConfig":
         """Range checks; with `n_actions`, also the checks that depend on the group's action count."""
@@ -65,6 +71,17 @@ class DQNConfig:
         need(isinstance(self.n_steps, int) and self.n_steps >= 1, "n_steps", "an integer >= 1")
         if name == "sensors":  # a buoy's step already spans K_p slots; its reward is per buoy
             need(self.n_steps == 1, "n_steps", "1 for the sensors")
+            need(self.learner in LEARNERS, "learner", f"one of {LEARNERS}")
+            need(self.credit in ("window", "difference"), "credit", "'window' or 'difference'")
+            if self.learner != "independent":
+                need(self.credit == "window", "credit",
+                     f"'window' with learner={self.learner!r} (a mixing learner learns from the team reward)")
+                need(not self.double_dqn, "double_dqn",
+                     f"False with learner={self.learner!r} (QMixerLoss bootstraps from the target's greedy actions)")
+        else:  # one agent: nothing to mix or to credit
+            need(self.learner == "independent", "learner", "'independent' for the robot (one agent)")
+            need(self.credit == "window", "credit", "'window' for the robot (one agent)")
+        need(self.mixing_embed_dim >= 1, "mixing_embed_dim", ">= 1")
         need(finite_in(self.gamma, 0, 1), "gamma", "in [0, 1]")
         need(self.loss_function in ("l2", "smooth_l1", "l1"), "loss_function", "'l2', 'smooth_l1' or 'l1'")
         need(self.batch_size >= 1, "batch_size", ">= 1")
@@ -159,15 +176,8 @@ class DQNLearner:
                                      annealing_num_steps=anneal_never, action_key=k["action"], device=self.device)
         self.egreedy.eps.fill_(c.eps_init)
         self.explore = TensorDictSequential(self.greedy, self.egreedy)
-        self.loss = DQNLoss(self.greedy, action_space="categorical", delay_value=True, double_dqn=c.double_dqn,
-                            loss_function=c.loss_function)
-        self.loss.set_keys(action_value=k["action_value"], action=k["action"], value=k["chosen_action_value"],
-                           reward=k["reward"], done=k["done"], terminated=k["terminated"])
-        self.loss.make_value_estimator(ValueEstimators.TD0, gamma=c.gamma)
-        if c.target_update == "soft":
-            self.updater = SoftUpdate(self.loss, tau=c.tau)
-        else:
-            self.updater = HardUpdate(self.loss, value_network_update_interval=c.hard_update_period)
+        self.loss = self._make_loss()
+        self.updater = self._target_updater()
         self.optim = torch.optim.Adam(self.loss.parameters(), lr=c.lr, foreach=True)
         self.buffer = TensorDictReplayBuffer(
             storage=LazyTensorStorage(c.buffer_size, device=self.device), batch_size=c.batch_size
@@ -179,6 +189,26 @@ class DQNLearner:
             self.multistep.done_key, self.multistep.mask_key = (g, "done"), None
             self.multistep.done_keys, self.multistep.reward_keys = [(g, "done"), (g, "terminated")], [(g, "reward")]
         self.grad_steps = 0
+
+    def _make_loss(self):
+        """TorchRL's DQNLoss on the group's own reward, with a TD(0) estimator and a target network."""
+        c, k = self.cfg, self.keys
+        loss = DQNLoss(self.greedy, action_space="categorical", delay_value=True, double_dqn=c.double_dqn,
+                       loss_function=c.loss_function)
+        loss.set_keys(action_value=k["action_value"], action=k["action"], value=k["chosen_action_value"],
+                      reward=k["reward"], done=k["done"], terminated=k["terminated"])
+        loss.make_value_estimator(ValueEstimators.TD0, gamma=c.gamma)
+        return loss
+
+    def _target_updater(self):
+        c = self.cfg
+        if c.target_update == "soft":
+            return SoftUpdate(self.loss, tau=c.tau)
+        return HardUpdate(self.loss, value_network_update_interval=c.hard_update_period)
+
+    def _value_params(self) -> list[torch.Tensor]:
+        """The trained parameters (what the gradient norm is clipped over)."""
+        return list(self.loss.value_network_params.values(True, True))
 
     def reset_parameters(self):
         """Fresh networks, optimizer and buffer (the paper's reset between rounds)."""
@@ -245,7 +275,7 @@ class DQNLearner:
         if len(self.buffer) < max(c.warmup, c.batch_size) or c.updates_per_batch == 0:
             return None
         total = 0.0
-        params = list(self.loss.value_network_params.values(True, True))
+        params = self._value_params()
         for _ in range(c.updates_per_batch):
             sample = self.buffer.sample()
             loss = self.loss(sample)["loss"]
@@ -284,4 +314,15 @@ class DQNLearner:
         return self.greedy.state_dict()
 
 
-__all__ = ["DQNConfig", "DQNLearner", "greedy_policy", "NonFiniteLoss", "WeightedCategorical"]
+def make_learner(group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.device | str = "cpu",
+                 precision: str = "fp32") -> DQNLearner:
+    """The group's learner: independent DQN, or for the sensors a mixing one (`sensors.learner`)."""
+    if group == "sensors" and cfg.learner != "independent":
+        from .mixers import MixingLearner
+
+        return MixingLearner(group, cfg, env_cfg, device, precision)
+    return DQNLearner(group, cfg, env_cfg, device, precision)
+
+
+__all__ = ["DQNConfig", "DQNLearner", "LEARNERS", "greedy_policy", "make_learner", "NonFiniteLoss",
+           "WeightedCategorical"]

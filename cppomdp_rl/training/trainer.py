@@ -25,7 +25,7 @@ from tqdm.auto import tqdm
 from ..config import TrainConfig, flat_dict
 from ..envs import CPPOMDPEnv
 from ..envs.sensor_decision_env import SensorDecisionEnv
-from ..learners.dqn import DQNLearner
+from ..learners.dqn import DQNLearner, make_learner
 from ..strategies import strategy_of
 from . import checkpoint
 from .rounds import Phase, schedule
@@ -60,11 +60,18 @@ class ResumableTensorboardLogger(TensorboardLogger):
         return SummaryWriter(log_dir=os.path.join(self.log_dir, self.exp_name), purge_step=self.purge_step)
 
 
+# Keys added to the schema after runs were checkpointed, left out of the identity at these values
+# (which keep the old behaviour), so that those checkpoints still resume.
+LATER_DEFAULTS = {f"{g}.{k}": v for g in ("robot", "sensors")
+                  for k, v in (("learner", "independent"), ("credit", "window"), ("mixing_embed_dim", 32))}
+
+
 def run_identity(cfg: TrainConfig) -> dict:
     """What a checkpoint must match to be resumed: experiment, strategy and a hash of every config
     key that fixes the trajectory (a checkpoint copied from another run, or an edited config.yaml)."""
     ideal = not cfg.env.link.active  # the paper's link: checkpoints from before env.link keep their identity
-    fixed = {k: v for k, v in flat_dict(cfg).items() if k not in FREE_KEYS and not (ideal and k.startswith("env.link."))}
+    fixed = {k: v for k, v in flat_dict(cfg).items() if k not in FREE_KEYS and not (ideal and k.startswith("env.link."))
+             and not (k in LATER_DEFAULTS and v == LATER_DEFAULTS[k])}
     config = hashlib.sha256(json.dumps(fixed, sort_keys=True, default=str).encode()).hexdigest()
     return {"experiment": cfg.experiment, "strategy": cfg.strategy.name, "config_sha256": config}
 
@@ -102,9 +109,9 @@ class Trainer:
         self.ckpt_dir = self.run_dir / "checkpoints"
         torch.manual_seed(cfg.seed)
         self.strategy = strategy_of(cfg)
-        self.learners = {"robot": DQNLearner("robot", cfg.robot, cfg.env, self.device, cfg.precision)}
+        self.learners = {"robot": make_learner("robot", cfg.robot, cfg.env, self.device, cfg.precision)}
         if cfg.strategy.learn_sensors:
-            self.learners["sensors"] = DQNLearner("sensors", cfg.sensors, cfg.env, self.device, cfg.precision)
+            self.learners["sensors"] = make_learner("sensors", cfg.sensors, cfg.env, self.device, cfg.precision)
         b = cfg.budget
         self.phases = schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes)
         self.phase_index, self.phase_episodes = 0, 0
@@ -234,7 +241,7 @@ class Trainer:
             policy = TensorDictSequential(learner.explore, self.sender_for(phase, seed))
             run_env = env
         else:
-            run_env = SensorDecisionEnv(env, self.learners["robot"].greedy)
+            run_env = SensorDecisionEnv(env, self.learners["robot"].greedy, credit=cfg.sensors.credit)
             policy = learner.explore
         # The Q-policies are stateless: no InitTracker (or other policy transform) is needed.
         collector = Collector(run_env, policy, frames_per_batch=num_envs * frames_per_env, total_frames=-1,

@@ -17,6 +17,8 @@ from ..grid import DriftSampler, Grid
 
 class Scenario(abc.ABC):
     name: str = ""
+    # The task state's tensors, each [B, ...]: what a counterfactual replay copies (CPPOMDPEnv.snapshot).
+    STATE: tuple[str, ...] = ()
 
     def __init__(self, cfg: EnvConfig, grid: Grid, batch: int):
         self.cfg, self.grid, self.B = cfg, grid, batch

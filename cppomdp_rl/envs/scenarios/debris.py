@@ -10,6 +10,7 @@ from .base import Scenario, closer
 
 class Debris(Scenario):
     name = "debris"
+    STATE = ("openings", "walls")
 
     def __init__(self, cfg, grid, batch):
         super().__init__(cfg, grid, batch)

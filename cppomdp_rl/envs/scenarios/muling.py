@@ -10,6 +10,7 @@ from .base import Scenario, closer, distance, same_cell
 
 class Muling(Scenario):
     name = "muling"
+    STATE = ("targets", "active")
 
     def __init__(self, cfg, grid, batch):
         super().__init__(cfg, grid, batch)

@@ -1,0 +1,98 @@
+"""Centralised training of the sensor group: VDN and QMIX from TorchRL's mixers and QMixerLoss.
+
+Each buoy keeps its own Q-network and acts on its own observation (decentralised execution: the
+greedy policy is the same `SensorQNet` + `QValueModule` as the independent learner's, and a
+trained policy loads into either). Training instead fits a joint value to the team reward of the
+window, ("team", "reward") = R − η·|colliders| (envs/sensor_decision_env.py):
+
+- `vdn`: Q_tot = Σ_g Q_g(o_g, a_g) (TorchRL's `VDNMixer`);
+- `qmix`: Q_tot = f_s(Q_1, ..., Q_G), monotonic in every Q_g, with f's weights made by
+  hypernetworks from the global state s (TorchRL's `QMixer`). Here s is what no buoy sees alone:
+  the robot's four channels and the true map, the union of the buoys' nine views.
+
+Both bootstrap from the target networks' own greedy joint action (`QMixerLoss`: no double DQN).
+"""
+
+from __future__ import annotations
+
+import torch
+from tensordict import TensorDict, TensorDictBase
+from tensordict.nn import TensorDictModule
+from torch import nn
+from torchrl.modules.models.multiagent import QMixer, VDNMixer
+from torchrl.objectives import ValueEstimators
+from torchrl.objectives.multiagent import QMixerLoss
+
+from .dqn import DQNLearner
+from .networks import channel_scales
+
+MIXERS = ("vdn", "qmix")
+
+
+class WithTeamState(nn.Module):
+    """QMIX's mixer fed with the global state built from the buoys' stacked observations.
+
+    [*, G, 5, N, N] uint8 → state [*, 5·N·N] in [0, 1]: buoy 0's first four channels (the robot's
+    observation, the same for every buoy) and, as the fifth, the elementwise max of the buoys' own
+    views (UNKNOWN = 0 outside each view, so the max is the true map). Written here because TorchRL's
+    QMixer takes a ready state tensor and the env has no global-state key.
+    """
+
+    def __init__(self, mixer: QMixer, aoi_max: int):
+        super().__init__()
+        self.mixer = mixer
+        self.register_buffer("scale", torch.tensor(channel_scales(5, aoi_max))[:, None, None])
+
+    def forward(self, chosen_action_value: torch.Tensor, obs: torch.Tensor) -> torch.Tensor:
+        state = torch.cat([obs[..., 0, :4, :, :], obs[..., 4, :, :].amax(-3, keepdim=True)], -3)
+        return self.mixer(chosen_action_value, (state.float() * self.scale).flatten(-3))
+
+
+def mixer_network(kind: str, n_agents: int, aoi_max: int, N: int, embed_dim: int, device) -> TensorDictModule:
+    """The mixer as a TensorDictModule: the buoys' chosen Q-values → ("team", "chosen_action_value")."""
+    local, out = ("sensors", "chosen_action_value"), [("team", "chosen_action_value")]
+    if kind == "vdn":
+        return TensorDictModule(VDNMixer(n_agents=n_agents, device=device), in_keys=[local], out_keys=out)
+    if kind == "qmix":
+        mixer = QMixer(state_shape=(5 * N * N,), mixing_embed_dim=embed_dim, n_agents=n_agents, device=device)
+        return TensorDictModule(WithTeamState(mixer, aoi_max).to(device), in_keys=[local, ("sensors", "observation")],
+                                out_keys=out)
+    raise ValueError(f"sensors.learner={kind!r} has no mixer: choose one of {MIXERS}")
+
+
+class MixingLearner(DQNLearner):
+    """`DQNLearner` for the sensor group with a mixed joint value (`sensors.learner=vdn|qmix`).
+
+    Only the loss and the transitions differ: exploration, target updates, the optimizer (over the
+    buoys' networks and the mixer together), the replay buffer and the checkpoint state are the
+    independent learner's."""
+
+    def _make_loss(self):
+        c, k, e = self.cfg, self.keys, self.env_cfg
+        mixer = mixer_network(c.learner, e.n_sensors, e.aoi_max, e.N, c.mixing_embed_dim, self.device)
+        loss = QMixerLoss(self.greedy, mixer, action_space="categorical", delay_value=True,
+                          loss_function=c.loss_function)
+        loss.set_keys(action_value=k["action_value"], action=k["action"], local_value=k["chosen_action_value"],
+                      global_value=("team", "chosen_action_value"), reward=("team", "reward"),
+                      done="done", terminated="terminated")
+        loss.make_value_estimator(ValueEstimators.TD0, gamma=c.gamma)
+        return loss
+
+    def _value_params(self) -> list[torch.Tensor]:
+        return [*self.loss.local_value_network_params.values(True, True),
+                *self.loss.mixer_network_params.values(True, True)]
+
+    def transitions(self, batch: TensorDictBase) -> TensorDictBase:
+        """(o, a, r_team, o', done, terminated) of the whole group per window, flattened."""
+        g = self.group
+        return TensorDict({
+            (g, "observation"): batch.get((g, "observation")),
+            (g, "action"): batch.get((g, "action")),
+            ("next", g, "observation"): batch.get(("next", g, "observation")),
+            ("next", "team", "reward"): batch.get(("next", "team", "reward")),
+            ("next", "done"): batch.get(("next", "done")),
+            ("next", "terminated"): batch.get(("next", "terminated")),
+        }, batch_size=batch.batch_size).reshape(-1)
+
+
+__all__ = ["MIXERS", "MixingLearner", "WithTeamState", "mixer_network"]

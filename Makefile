@@ -24,6 +24,7 @@ bench: $(STAMP)
 	$(PY) -m cppomdp_rl.bench.env_throughput --out bench_results/env_throughput.json
 	$(PY) -m cppomdp_rl.bench.training --out bench_results/training.json
 	$(PY) -m cppomdp_rl.bench.training --budget paper --batches 12 --out bench_results/training_paper.json
+	$(PY) -m cppomdp_rl.bench.sensor_learners --out bench_results/sensor_learners.json
 
 reproduce: $(STAMP)
 	$(PY) experiments/reproduce.py

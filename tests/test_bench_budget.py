@@ -25,3 +25,15 @@ def test_budget_bench_rows_and_projection(tmp_path):
                                                                         b.sensor_episodes)) / 60
     assert abs(r["projected_run_minutes"]["cjcc"]["minutes"] - expected) < 1e-9 * max(1, expected)
     assert r["projected_run_minutes"]["oc"]["episodes"] == b.robot_episodes
+
+
+def test_sensor_learner_bench_runs_each_variant_on_the_same_batches(tmp_path):
+    from cppomdp_rl.bench.sensor_learners import VARIANTS
+    from cppomdp_rl.bench.sensor_learners import main as sensor_main
+
+    out = tmp_path / "sensor.json"
+    sensor_main(["--budget", "smoke", "--batches", "1", "--out", str(out)])
+    rows = {row["variant"]: row for row in json.loads(out.read_text())["rows"]}
+    assert set(rows) == set(VARIANTS)
+    frames = {row["decisions_per_s"] * row["seconds"] for row in rows.values()}
+    assert len({round(f) for f in frames}) == 1 and all(row["ms_per_sensor_episode"] > 0 for row in rows.values())

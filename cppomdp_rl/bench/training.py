@@ -27,7 +27,7 @@ from torchrl.collectors import Collector
 from ..config import BudgetConfig
 from ..envs import CPPOMDPEnv, EnvConfig, fused
 from ..envs.sensor_decision_env import SensorDecisionEnv
-from ..learners.dqn import DQNConfig, DQNLearner
+from ..learners.dqn import DQNConfig, DQNLearner, make_learner
 from ..senders.base import CommSlotsOnly
 
 
@@ -36,7 +36,7 @@ def learners(env_cfg: EnvConfig, width: int, upb: dict, dqn: dict | None = None,
     """Robot and sensor learners; `dqn` (group → DQNConfig) replaces the width / upb defaults."""
     torch.manual_seed(0)
     dqn = dqn or {g: DQNConfig(width=width, updates_per_batch=upb[g]) for g in ("robot", "sensors")}
-    return tuple(DQNLearner(g, replace(dqn[g], warmup=0), env_cfg, precision=precision) for g in ("robot", "sensors"))
+    return tuple(make_learner(g, replace(dqn[g], warmup=0), env_cfg, precision=precision) for g in ("robot", "sensors"))
 
 
 class LoopBatches:
@@ -49,7 +49,8 @@ class LoopBatches:
         if group == "robot":
             self.env, policy, self.learner = env, TensorDictSequential(robot.explore, CommSlotsOnly(sensors.greedy)), robot
         else:
-            self.env, policy, self.learner = SensorDecisionEnv(env, robot.greedy), sensors.explore, sensors
+            self.env = SensorDecisionEnv(env, robot.greedy, credit=sensors.cfg.credit)
+            policy, self.learner = sensors.explore, sensors
         self.group = group
         self.collector = Collector(self.env, policy, frames_per_batch=num_envs * frames_per_env, total_frames=-1,
                                    auto_register_policy_transforms=False)

@@ -1,15 +1,16 @@
 # @package _global_
 # Buoys that coordinate on the collision channel: DJCC debris and muling with the sensor group's
-# centralised learners (VDN, QMIX on the team reward) and the difference credit, 3 seeds each, at
-# the laptop budget with 10 000 test episodes (18 runs). The independent learners on SPEC's window
-# reward, the paper's, are the committed reproduction's djcc_* runs (experiments/results/runs/).
+# centralised learners (VDN, QMIX on the team reward) and the difference credit, each with the
+# paper's uniform ε-greedy exploration and with ALOHA-weighted exploration (variant files in
+# conf/study/djcc_team/), 3 seeds, at the laptop budget with 10 000 test episodes (36 runs). The
+# independent learners on SPEC's window reward, the paper's, are the committed reproduction's
+# djcc_* runs (experiments/results/runs/).
 #   python -m cppomdp_rl -m +study=djcc_team hydra/launcher=local_parallel
 # Results: experiments/results/djcc_team/ and docs/results/djcc_team.md (cppomdp_rl/study.py).
 defaults:
   - override /budget: laptop
 study:
   name: djcc_team
-  run: ${experiment}_${sensors.learner}_${sensors.credit}_s${seed}
 threads: 1
 progress: false
 hydra:
@@ -18,9 +19,9 @@ hydra:
     subdir: ${study.run}
   sweeper:
     params:
-      seed: 0,1,2
       +experiment: djcc_debris,djcc_muling
-      +study/djcc_team: difference,vdn,qmix
+      seed: 0,1,2
+      +study/djcc_team: vdn_aloha,qmix_aloha,difference_aloha,vdn,qmix,difference
   callbacks:
     study:
       _target_: cppomdp_rl.study.StudyCallback

@@ -1,4 +1,6 @@
 # @package _global_
 # The buoys' joint value mixed by VDN (a sum) from their own utilities, fitted to the team reward.
+study:
+  run: ${experiment}_${sensors.learner}_${sensors.credit}_s${seed}
 sensors:
   learner: vdn

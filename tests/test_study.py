@@ -71,11 +71,29 @@ def test_disagreement_ignores_keys_the_record_lacks_and_keys_that_compute_nothin
     assert disagreement({"robot": {"eps_end": 0.1}}, cfg) == "robot.eps_end=0.1 (the study: 0.05)"
 
 
+def sweep_params(study: str) -> dict:
+    from omegaconf import OmegaConf
+
+    return dict(OmegaConf.load(REPO / "conf" / "study" / f"{study}.yaml").hydra.sweeper.params)
+
+
+def one_run_per_variant(study: str) -> bool:
+    """A study of unrelated runs sweeps its variant files (glob); a cartesian one may sweep them
+    beside other keys (djcc_team: learner variants × experiments × seeds)."""
+    return str(sweep_params(study).get(f"+study/{study}", "")).startswith("glob(")
+
+
 @pytest.mark.parametrize("study", [s for s in STUDIES if (REPO / "conf" / "study" / s).is_dir()])
 def test_every_variant_composes_validates_and_is_named_by_its_file(study):
+    runs = set()
     for variant in sorted((REPO / "conf" / "study" / study).glob("*.yaml")):
-        cfg = study_cfg(f"+study={study}", f"+study/{study}={variant.stem}")
-        assert cfg.study.name == study and cfg.study.run == variant.stem
+        extra = [] if one_run_per_variant(study) else ["+experiment=djcc_debris"]
+        cfg = study_cfg(f"+study={study}", f"+study/{study}={variant.stem}", *extra)
+        assert cfg.study.name == study
+        if one_run_per_variant(study):
+            assert cfg.study.run == variant.stem
+        runs.add(cfg.study.run)
+    assert len(runs) == len(list((REPO / "conf" / "study" / study).glob("*.yaml")))  # a folder each
 
 
 @pytest.mark.parametrize("study", [s for s in STUDIES if (REPO / "experiments" / "results" / s).is_dir()])
@@ -85,22 +103,27 @@ def test_committed_study_page_is_what_report_generates(study):
         f"{page} is stale: run `python -m cppomdp_rl.report --study {study}`"
     runs = {p.parent.name for p in root.glob("*/results.json")}
     variants = {v.stem for v in (REPO / "conf" / "study" / study).glob("*.yaml")}
-    if variants:  # each kept run is one of the study's variants, and each variant is kept
+    per_variant = bool(variants) and one_run_per_variant(study)
+    if per_variant:  # each kept run is one of the study's variants, and each variant is kept
         assert runs == variants
     for name in runs:
         recorded = json.loads((root / name / "results.json").read_text())["config"]
-        over = [f"+study/{study}={name}"] if variants else [f"+experiment={recorded['experiment']}",
-                                                            *sweep_overrides(study, recorded)]
-        cfg = study_cfg(f"+study={study}", *over)
+        if per_variant:
+            cfg = study_cfg(f"+study={study}", f"+study/{study}={name}")
+        else:  # the sweep's job that has this run's folder
+            over = [f"+experiment={recorded['experiment']}", *sweep_overrides(study, recorded)]
+            jobs = [study_cfg(f"+study={study}", *over, *([f"+study/{study}={v}"] if v else []))
+                    for v in (sorted(variants) or [None])]
+            named = [c for c in jobs if c.study.run == name]
+            assert len(named) == 1, f"{study}/{name}: no job of the sweep, or several, would write this run"
+            cfg = named[0]
         assert disagreement(recorded, cfg) is None, f"{study}/{name}: a re-run would not skip it"
 
 
 def sweep_overrides(study: str, recorded: dict) -> list[str]:
     """The recorded values of the keys a cartesian study sweeps (its hydra.sweeper.params), and the seed."""
-    from omegaconf import OmegaConf
-
     from cppomdp_rl.report import flatten
 
-    params = OmegaConf.load(REPO / "conf" / "study" / f"{study}.yaml").hydra.sweeper.params
     flat = flatten(recorded)
-    return [f"{k}={flat[k]}" for k in params if not k.startswith("+")] + [f"seed={recorded['seed']}"]
+    return [f"{k}={flat[k]}" for k in sweep_params(study) if not k.startswith("+") and k != "seed"] + \
+        [f"seed={recorded['seed']}"]

@@ -14,7 +14,7 @@ from cppomdp_rl.study_page import study_page
 
 REPO = Path(__file__).resolve().parent.parent
 STUDIES = sorted(p.stem for p in (REPO / "conf" / "study").glob("*.yaml"))
-SMOKE = ("budget=smoke", "+experiment=cjcc_debris", "env.K_p=2", "env.eta=0", "study.runs_dir=runs",
+SMOKE = ("budget=smoke", "+study/kp_eta=cjcc", "env.K_p=2", "study.runs_dir=runs",
          "study.results_dir=results", "study.page=pages")
 
 
@@ -50,7 +50,7 @@ def test_kp_eta_smoke_study_end_to_end_then_trains_nothing(tmp_path):
 
 
 def test_plan_resumes_after_a_checkpoint_and_sets_aside_a_run_without_one(tmp_path):
-    cfg = study_cfg("+study=kp_eta", *SMOKE[:4], f"study.results_dir={tmp_path / 'kept'}")
+    cfg = study_cfg("+study=kp_eta", *SMOKE[:3], f"study.results_dir={tmp_path / 'kept'}")
     run_dir = tmp_path / "runs" / cfg.study.run
     assert plan(cfg, run_dir) == ("fresh", run_dir)
     (run_dir / "tensorboard").mkdir(parents=True)  # stopped before its first checkpoint
@@ -87,7 +87,8 @@ def one_run_per_variant(study: str) -> bool:
 def test_every_variant_composes_validates_and_is_named_by_its_file(study):
     runs = set()
     for variant in sorted((REPO / "conf" / "study" / study).glob("*.yaml")):
-        extra = [] if one_run_per_variant(study) else ["+experiment=djcc_debris"]
+        swept = str(sweep_params(study).get("+experiment", ""))
+        extra = [f"+experiment={swept.split(',')[0]}"] if swept else []  # the sweep's first experiment
         cfg = study_cfg(f"+study={study}", f"+study/{study}={variant.stem}", *extra)
         assert cfg.study.name == study
         if one_run_per_variant(study):

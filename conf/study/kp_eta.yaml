@@ -1,6 +1,8 @@
 # @package _global_
-# K_p and η on the learned channels: CJCC and DJCC debris over K_p ∈ {2, 5, 10} × η ∈ {0, 0.5, 1, 2},
-# at the laptop budget (24 runs, seed 0). One command, two runs at a time:
+# K_p and η on the learned channels: DJCC debris over K_p ∈ {2, 5, 10} × η ∈ {0, 0.5, 1, 2}, and
+# CJCC debris over K_p (η acts only on collisions, which the centralized channel has none of), at
+# the laptop budget (15 runs, seed 0; variant files in conf/study/kp_eta/). One command, two runs
+# at a time:
 #   python -m cppomdp_rl -m +study=kp_eta hydra/launcher=local_parallel
 # Results: experiments/results/kp_eta/ and docs/results/kp_eta.md (cppomdp_rl/study.py).
 defaults:
@@ -16,9 +18,8 @@ hydra:
     subdir: ${study.run}
   sweeper:
     params:
-      +experiment: cjcc_debris,djcc_debris
+      +study/kp_eta: cjcc,djcc_eta0,djcc_eta0.5,djcc_eta1,djcc_eta2
       env.K_p: 2,5,10
-      env.eta: 0,0.5,1,2
   callbacks:
     study:
       _target_: cppomdp_rl.study.StudyCallback

@@ -18,6 +18,7 @@ from omegaconf import OmegaConf
 
 from .envs.config import EnvConfig, finite_in
 from .envs.fused import BACKENDS
+from .envs.sensor_decision_env import credit_error
 from .learners.dqn import DQNConfig
 from .learners.networks import PRECISIONS, ROBOT_ONLY
 from .senders import SENDERS
@@ -133,11 +134,9 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     for key, value, default in (("learner", sn.learner, "independent"), ("credit", sn.credit, "window")):
         need(s.learn_sensors or value == default, f"sensors.{key}", value,
              f"{default!r} with strategy.name={s.name!r}, whose sensors do not learn")
-    if sn.credit == "difference":  # the counterfactual silences one buoy, over a link without draws
-        need(cfg.env.channel == "distributed", "sensors.credit", sn.credit,
-             f"'window' with env.channel={cfg.env.channel!r} ('difference' silences one buoy: distributed only)")
-        need(not cfg.env.link.active, "sensors.credit", sn.credit,
-             f"'window' with env.link.model={cfg.env.link.model!r} ('difference' replays the ideal link only)")
+    credit = credit_error(sn.credit, cfg.env)  # the check SensorDecisionEnv makes, before any work
+    if credit:
+        raise ValueError(credit)
     for key in ("robot_episodes", "n_test", "num_envs", "frames_per_env", "checkpoint_every", "eval_envs"):
         need(getattr(b, key) >= 1, f"budget.{key}", getattr(b, key), ">= 1")
     need(b.planner_n_test >= 0, "budget.planner_n_test", b.planner_n_test, ">= 0 (0 means n_test)")

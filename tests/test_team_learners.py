@@ -103,8 +103,8 @@ def restore(env: CPPOMDPEnv, state: dict) -> None:
                  "ep_coll", "ep_deliv"):
         setattr(env, name, state[name].clone())
     env.obs = state["obs"].clone()
-    for name, value in scenario_state(SimpleNamespace(cfg=env.cfg, scenario=SimpleNamespace(**state))).items():
-        setattr(env.scenario, name, value.clone())
+    for name in ("openings", "walls") if env.cfg.task == "debris" else ("targets", "active"):
+        setattr(env.scenario, name, state[name].clone())
 
 
 @pytest.mark.parametrize("task", ["debris", "muling"])

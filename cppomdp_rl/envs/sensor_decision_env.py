@@ -34,16 +34,23 @@ PASSED = ("episode", "slot")  # keys copied through from the slot-level env
 CREDITS = ("window", "difference")
 
 
+def credit_error(credit: str, cfg) -> str | None:
+    """Why the sensor credit `credit` cannot run on the env config `cfg`; None when it can."""
+    if credit not in CREDITS:
+        return f"sensors.credit={credit!r} is invalid: choose one of {CREDITS}"
+    if credit == "difference" and (cfg.channel != "distributed" or cfg.link.active):
+        return ("sensors.credit='difference' needs buoys that can stay silent over the ideal link: "
+                f"env.channel='distributed' and env.link.model='ideal' (got {cfg.channel!r}, {cfg.link.model!r})")
+    return None
+
+
 class SensorDecisionEnv(EnvBase):
     batch_locked = True
 
     def __init__(self, env: CPPOMDPEnv, robot_policy: TensorDictModuleBase, credit: str = "window"):
-        if credit not in CREDITS:
-            raise ValueError(f"sensors.credit={credit!r} is invalid: choose one of {CREDITS}")
-        if credit == "difference" and (env.cfg.channel != "distributed" or env.link is not None):
-            raise ValueError("sensors.credit='difference' needs buoys that can stay silent over the ideal link: "
-                             f"env.channel='distributed' and env.link.model='ideal' (got {env.cfg.channel!r}, "
-                             f"{env.cfg.link.model!r})")
+        error = credit_error(credit, env.cfg)
+        if error:
+            raise ValueError(error)
         super().__init__(batch_size=env.batch_size, device=env.device)
         self.env, self.robot_policy, self.credit = env, robot_policy, credit
         self.K_p = env.cfg.K_p

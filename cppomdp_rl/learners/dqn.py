@@ -21,6 +21,7 @@ from torchrl.modules import EGreedyModule, QValueModule
 from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate, ValueEstimators
 
 from ..envs.config import EnvConfig
+from ..envs.sensor_decision_env import CREDITS
 from .networks import ARCHITECTURES, PRECISIONS, SensorQNet, robot_qnet
 
 GROUPS = ("robot", "sensors")
@@ -72,7 +73,7 @@ class DQNConfig:
         if name == "sensors":  # a buoy's step already spans K_p slots; its reward is per buoy
             need(self.n_steps == 1, "n_steps", "1 for the sensors")
             need(self.learner in LEARNERS, "learner", f"one of {LEARNERS}")
-            need(self.credit in ("window", "difference"), "credit", "'window' or 'difference'")
+            need(self.credit in CREDITS, "credit", f"one of {CREDITS}")
             if self.learner != "independent":
                 need(self.credit == "window", "credit",
                      f"'window' with learner={self.learner!r} (a mixing learner learns from the team reward)")

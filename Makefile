@@ -27,7 +27,7 @@ bench: $(STAMP)
 	$(PY) -m cppomdp_rl.bench.sensor_learners --out bench_results/sensor_learners.json
 
 reproduce: $(STAMP)
-	$(PY) experiments/reproduce.py
+	$(PY) -m cppomdp_rl -m +study=reproduce hydra/launcher=local_parallel
 
 clean:
 	rm -rf $(VENV) outputs multirun bench_results

@@ -67,6 +67,8 @@ class StudyConfig:
     runs_dir: str = "experiments/runs"  # runs train in <runs_dir>/<name>/<run> (checkpoints, logs)
     results_dir: str = "experiments/results"  # finished runs are kept in <results_dir>/<name>/<run>
     page: Optional[str] = "docs/results"  # the study's generated page, <page>/<name>.md; null: none
+    # 'module:function' called with the study's results folder after its page (reproduce: the paper's table)
+    summary: Optional[str] = None
 
 
 @dataclass
@@ -98,6 +100,10 @@ def register_configs() -> None:
     # folders of their own. Cached per config, as ${now:} is: a sweep's jobs share their sweep folder.
     if not OmegaConf.has_resolver("run_id"):
         OmegaConf.register_new_resolver("run_id", lambda: secrets.token_hex(3), use_cache=True)
+    # ${seed0_else:${seed},A,B}: A for seed 0, B for the others (the reproduction's OC runs measure
+    # the table's oracle-planner row at seed 0 only, conf/study/reproduce/oc_*.yaml).
+    if not OmegaConf.has_resolver("seed0_else"):
+        OmegaConf.register_new_resolver("seed0_else", lambda seed, first, rest: first if int(seed) == 0 else rest)
 
 
 def to_dataclass(cfg) -> TrainConfig:
@@ -127,6 +133,11 @@ def validate(cfg: TrainConfig) -> TrainConfig:
         need(name_ok, "study.name", cfg.study.name, "a folder name (letters, digits, _ . = -)")
         run_ok = re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.=-]*", cfg.study.run)
         need(run_ok, "study.run", cfg.study.run, "a folder name (letters, digits, _ . = -), set by the study")
+        if cfg.study.summary is not None:
+            from .study import summary_function
+
+            need(summary_function(cfg.study.summary) is not None, "study.summary", cfg.study.summary,
+                 "'module:function' naming an importable function, or null")
     cfg.env.validate()
     cfg.robot.validate("robot", n_actions=4)
     cfg.sensors.validate("sensors", n_actions=cfg.env.sensor_actions)

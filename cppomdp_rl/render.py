@@ -1,6 +1,6 @@
 """Render episodes as GIF or MP4: what the world was, what the robot believed, what the channel did.
 
-    python -m cppomdp_rl.render run_dir=experiments/results/runs/cjcc_debris_s0 episodes=2 out=episode.gif
+    python -m cppomdp_rl.render run_dir=experiments/results/reproduce/cjcc_debris_s0 episodes=2 out=episode.gif
     python -m cppomdp_rl.render robot=oracle sender=closest env.task=muling seed=3 out=muling.mp4
     python -m cppomdp_rl.render robot=random sender=aloha env.channel=distributed out=aloha.gif
 

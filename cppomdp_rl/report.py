@@ -169,6 +169,12 @@ def main(argv=None) -> int:
             root, page = Path(where.results_dir) / a.study, Path(where.page) / f"{a.study}.md"
             write_study(a.study, root, page)
             print(f"wrote {root}/report.csv, {root}/report.png and {page}")
+            from .study import study_summary, summary_function
+
+            summary = study_summary(a.study)
+            if summary:  # the study's own table and figures (reproduce: the paper's)
+                summary_function(summary)(root)
+                print(f"and {root}'s summary ({summary})")
             return 0
         rows, swept = write(a.root)
     except ValueError as e:

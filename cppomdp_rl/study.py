@@ -9,7 +9,9 @@ over its variant files, `conf/study/<name>/<run>.yaml`, one experiment and its o
 Each run trains in `<study.runs_dir>/<name>/<run>/` (checkpoints with replay buffers, TensorBoard:
 not for the repository). When the sweep ends, `StudyCallback` keeps every finished run's small
 artefacts in `<study.results_dir>/<name>/<run>/` and writes the study's report there and its
-page, `<study.page>/<name>.md` (cppomdp_rl/report.py).
+page, `<study.page>/<name>.md` (cppomdp_rl/report.py), then calls the study's own summary, if it
+names one (`study.summary`: the reproduction's table and figures, cppomdp_rl/reproduction.py), and
+adds an entry to its PROVENANCE.md: when, the command, the commit, the machine, the runs it kept.
 
 Re-running a study trains only what is missing: a run already kept, or finished in its training
 folder, is skipped when its recorded config agrees with the study's on every key it records (a
@@ -20,8 +22,13 @@ stopped before its first checkpoint is set aside and started afresh.
 
 from __future__ import annotations
 
+import importlib
 import json
+import os
+import platform
 import shutil
+import subprocess
+import sys
 import time
 from dataclasses import asdict
 from pathlib import Path
@@ -114,9 +121,42 @@ def keep(run_dir: Path, dest: Path) -> None:
     tmp.rename(dest)
 
 
-def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Path]) -> list[str]:
-    """Keeps the study's finished runs that are not kept yet, then writes its report and page.
-    Returns the names of the runs it kept."""
+def summary_function(spec: str):
+    """The function a study's `summary: 'module:function'` names, or None when it does not import."""
+    module, _, name = spec.partition(":")
+    try:
+        fn = getattr(importlib.import_module(module), name, None) if module and name else None
+    except ImportError:
+        return None
+    return fn if callable(fn) else None
+
+
+def study_summary(name: str) -> Optional[str]:
+    """The `study.summary` that conf/study/<name>.yaml sets, or None."""
+    from omegaconf import OmegaConf
+
+    path = Path(__file__).resolve().parent.parent / "conf" / "study" / f"{name}.yaml"
+    return OmegaConf.load(path).get("study", {}).get("summary") if path.is_file() else None
+
+
+def add_provenance(out: Path, kept: list[str]) -> None:
+    """One entry in <out>/PROVENANCE.md per call that kept runs: a later call may only add runs."""
+    root = Path(__file__).resolve().parent.parent
+    git = lambda *a: subprocess.run(["git", *a], capture_output=True, text=True, cwd=root).stdout.strip()  # noqa: E731
+    dirty = git("status", "--porcelain", "--untracked-files=no", "--", "cppomdp_rl", "conf", "pyproject.toml")
+    with open(out / "PROVENANCE.md", "a") as f:
+        f.write(f"## {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}\n\n"
+                f"command: `python -m cppomdp_rl {' '.join(sys.argv[1:])}`\n\n"
+                f"commit: {git('rev-parse', 'HEAD') or 'unknown'}"
+                f"{' (with uncommitted changes to the code or configs)' if dirty else ''}\n\n"
+                f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs\n\n"
+                f"runs kept by this call: {', '.join(kept)}\n\n")
+
+
+def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Path],
+            summary: Optional[str] = None) -> list[str]:
+    """Keeps the study's finished runs that are not kept yet, then writes its report and page and
+    calls its `summary` function. Returns the names of the runs it kept."""
     from . import report
 
     out = results_dir / name
@@ -127,8 +167,12 @@ def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Pat
             out.mkdir(parents=True, exist_ok=True)
             keep(run, out / run.name)
             newly.append(run.name)
-    if (out).is_dir() and any(out.glob("*/results.json")):
+    if out.is_dir() and any(out.glob("*/results.json")):
         report.write_study(name, out, page_dir / f"{name}.md" if page_dir else None)
+        if summary:
+            summary_function(summary)(out)
+    if newly:
+        add_provenance(out, newly)
     return newly
 
 
@@ -145,9 +189,10 @@ class StudyCallback(Callback):
         s = config.study
         if s.name is None:
             return
-        newly = collect(s.name, Path(s.runs_dir), Path(s.results_dir), Path(s.page) if s.page else None)
+        newly = collect(s.name, Path(s.runs_dir), Path(s.results_dir), Path(s.page) if s.page else None,
+                        s.get("summary"))
         print(f"study {s.name}: kept {len(newly)} new run(s) in {Path(s.results_dir) / s.name}"
               + (f"; page {Path(s.page) / (s.name + '.md')}" if s.page else ""))
 
 
-__all__ = ["plan", "keep", "collect", "differences", "disagreement", "set_aside_unstarted", "StudyCallback"]
+__all__ = ["plan", "keep", "collect", "summary_function", "study_summary", "add_provenance", "differences", "disagreement", "set_aside_unstarted", "StudyCallback"]

@@ -19,7 +19,7 @@ from pathlib import Path
 from cppomdp_rl.envs import EnvConfig
 from cppomdp_rl.evaluate import EvaluateConfig, run
 
-RUNS = Path(__file__).resolve().parent / "results" / "runs"  # the committed reproduction
+RUNS = Path(__file__).resolve().parent / "results" / "reproduce"  # the committed reproduction
 INFORMATION = {  # label: (channel, heuristic sender)
     "OC": ("oracle", "silent"),
     "CC": ("centralized", "closest"),

@@ -3,8 +3,8 @@ budget and at Table II's budget, and the belief planner with the same informatio
 
     python experiments/headline.py [--check]
 
-Reads only committed files: experiments/results/runs/*/ (budget=laptop, `make reproduce`),
-experiments/results/paper_budget/runs/*/ (budget=paper) and experiments/results/belief_planner/
+Reads only committed files: experiments/results/reproduce/*/ (budget=laptop, `make reproduce`),
+experiments/results/paper_budget/*/ (budget=paper) and experiments/results/belief_planner/
 results.json. Writes docs/results/headline.md and the same table into README.md between the
 `<!-- headline:start -->` and `<!-- headline:end -->` markers. With --check it writes nothing and
 exits 1 if either file differs from what it would write.
@@ -18,7 +18,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from reproduce import PAPER_MEDIAN  # Fig. 6 as the paper's text reports it
+from cppomdp_rl.reproduction import PAPER_MEDIAN  # Fig. 6 as the paper's text reports it
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -67,7 +67,7 @@ def table() -> str:
     lines = [
         "N_step on the greedy test episodes: median [5th–95th percentile], success (episodes finished "
         "before K = 100), seeds pooled. Laptop: `make reproduce`; Table II: "
-        "`python experiments/reproduce.py --budget paper`; belief planner: `python experiments/belief_planner.py`.",
+        "`python -m cppomdp_rl -m +study=paper_budget`; belief planner: `python experiments/belief_planner.py`.",
         "",
         "| task | setting | paper median | laptop budget | Table II budget | belief planner, same information |",
         "|---|---|---|---|---|---|",
@@ -75,8 +75,8 @@ def table() -> str:
     for task in TASKS:
         for s in STRATEGIES:
             setting = f"{s}_{task}"
-            lines.append(f"| {task} | {s.upper()} | {PAPER_MEDIAN[(task, s)]} | {learned(RESULTS / 'runs', setting)} | "
-                         f"{learned(RESULTS / 'paper_budget' / 'runs', setting)} | {belief(bp, task, s)} |")
+            lines.append(f"| {task} | {s.upper()} | {PAPER_MEDIAN[(task, s)]} | {learned(RESULTS / 'reproduce', setting)} | "
+                         f"{learned(RESULTS / 'paper_budget', setting)} | {belief(bp, task, s)} |")
     return "\n".join(lines) + "\n"
 
 

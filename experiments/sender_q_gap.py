@@ -1,6 +1,6 @@
 """Why a trained DJCC run's buoys transmit or stay silent: Q(transmit) - Q(silent) at communication slots.
 
-    python experiments/sender_q_gap.py experiments/results/runs/djcc_debris_s0 [--envs 256] [--slots 200]
+    python experiments/sender_q_gap.py experiments/results/reproduce/djcc_debris_s0 [--envs 256] [--slots 200]
 
 Plays the run's greedy robot and buoys on fresh grids (seed --seed) and, at every communication
 slot, reads each buoy's two action values from its Q-network: the gap's distribution over

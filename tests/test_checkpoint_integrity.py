@@ -22,7 +22,7 @@ from cppomdp_rl.training import checkpoint
 from cppomdp_rl.training.run import run_experiment
 from cppomdp_rl.training.trainer import Trainer
 
-COMMITTED = Path(__file__).resolve().parents[1] / "experiments" / "results" / "runs" / "cjcc_debris_s0"
+COMMITTED = Path(__file__).resolve().parents[1] / "experiments" / "results" / "reproduce" / "cjcc_debris_s0"
 
 
 def tensor_offset(path: Path, tensor: torch.Tensor) -> int:

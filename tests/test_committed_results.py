@@ -1,4 +1,4 @@
-"""The committed reproduction (experiments/results/) is reproducible: a committed policy evaluated
+"""The committed runs (experiments/results/<study>/) are reproducible: a committed policy evaluated
 on fresh test grids (a new seed) gives its committed N_step figures within sampling error."""
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from cppomdp_rl.evaluate import EvaluateConfig, run
 RESULTS = Path(__file__).resolve().parents[1] / "experiments" / "results"
 
 
-@pytest.mark.parametrize("setting", ["runs/oc_debris_s0", "runs/cjcc_debris_s0", "runs/djcc_debris_s0",
+@pytest.mark.parametrize("setting", ["reproduce/oc_debris_s0", "reproduce/cjcc_debris_s0", "reproduce/djcc_debris_s0",
                                      "longer_budget/cjcc_muling_s0_6k_targets_left",
                                      "djcc_exploration/aloha_explore_eps0.2-0.01_s2"])
 def test_committed_policy_reproduces_its_figures_on_new_test_grids(setting):

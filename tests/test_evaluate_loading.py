@@ -9,7 +9,7 @@ import torchrl.data
 
 from cppomdp_rl import evaluate
 
-RUNS = Path(__file__).resolve().parents[1] / "experiments" / "results" / "runs"
+RUNS = Path(__file__).resolve().parents[1] / "experiments" / "results" / "reproduce"
 
 
 def refuse(*args, **kwargs):

@@ -77,10 +77,17 @@ def sweep_params(study: str) -> dict:
     return dict(OmegaConf.load(REPO / "conf" / "study" / f"{study}.yaml").hydra.sweeper.params)
 
 
+def variant_group(study: str):
+    """The folder of variant files a study sweeps (`+study/<group>`: its own, or another study's, as
+    paper_budget sweeps the reproduction's), or None."""
+    keys = [k for k in sweep_params(study) if k.startswith("+study/")]
+    return keys[0].split("/", 1)[1] if keys else None
+
+
 def one_run_per_variant(study: str) -> bool:
     """A study of unrelated runs sweeps its variant files (glob); a cartesian one may sweep them
     beside other keys (djcc_team: learner variants × experiments × seeds)."""
-    return str(sweep_params(study).get(f"+study/{study}", "")).startswith("glob(")
+    return str(sweep_params(study).get(f"+study/{variant_group(study)}", "")).startswith("glob(")
 
 
 @pytest.mark.parametrize("study", [s for s in STUDIES if (REPO / "conf" / "study" / s).is_dir()])
@@ -103,7 +110,8 @@ def test_committed_study_page_is_what_report_generates(study):
     assert page.read_text() == study_page(study, root, page), \
         f"{page} is stale: run `python -m cppomdp_rl.report --study {study}`"
     runs = {p.parent.name for p in root.glob("*/results.json")}
-    variants = {v.stem for v in (REPO / "conf" / "study" / study).glob("*.yaml")}
+    group = variant_group(study)
+    variants = {v.stem for v in (REPO / "conf" / "study" / group).glob("*.yaml")} if group else set()
     per_variant = bool(variants) and one_run_per_variant(study)
     if per_variant:  # each kept run is one of the study's variants, and each variant is kept
         assert runs == variants
@@ -112,8 +120,9 @@ def test_committed_study_page_is_what_report_generates(study):
         if per_variant:
             cfg = study_cfg(f"+study={study}", f"+study/{study}={name}")
         else:  # the sweep's job that has this run's folder
-            over = [f"+experiment={recorded['experiment']}", *sweep_overrides(study, recorded)]
-            jobs = [study_cfg(f"+study={study}", *over, *([f"+study/{study}={v}"] if v else []))
+            swept = "+experiment" in sweep_params(study)  # or a variant file names the experiment
+            over = [*([f"+experiment={recorded['experiment']}"] if swept else []), *sweep_overrides(study, recorded)]
+            jobs = [study_cfg(f"+study={study}", *over, *([f"+study/{group}={v}"] if v else []))
                     for v in (sorted(variants) or [None])]
             named = [c for c in jobs if c.study.run == name]
             assert len(named) == 1, f"{study}/{name}: no job of the sweep, or several, would write this run"

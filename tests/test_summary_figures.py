@@ -1,20 +1,17 @@
 """The reproduction summary's figures, seeds pooled: Fig. 6 (one figure, per-seed medians marked),
 Figs. 7–8 (heatmaps averaged over seeds), Fig. 5 (training curves pooled, phase boundaries);
-checked on hand-made samples, and end to end through `reproduce.py --summary-only`."""
+checked on hand-made samples, and end to end through the reproduction's summary
+(cppomdp_rl/reproduction.py)."""
 
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from cppomdp_rl.training import figures
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(autouse=True)
@@ -102,16 +99,15 @@ def fake_run(d: Path, center: int, seed: int, curves: bool) -> None:
 
 
 @pytest.mark.parametrize("curves", [True, False], ids=["with_curves", "older_runs"])
-def test_summary_only_writes_the_pooled_figures(tmp_path, curves):
+def test_summary_writes_the_pooled_figures(tmp_path, curves, capsys):
+    from cppomdp_rl.reproduction import summarize
+
     for task in ("debris", "muling"):
         for strategy, center in (("oc", 30), ("cc", 50), ("rc", 70)):
             for seed in range(2):
-                fake_run(tmp_path / "runs" / f"{strategy}_{task}_s{seed}", center, seed, curves)
-    p = subprocess.run([sys.executable, str(ROOT / "experiments" / "reproduce.py"), "--summary-only", "--bench-seeds",
-                        "2", "--only", "oc_debris,cc_debris,rc_debris,oc_muling,cc_muling,rc_muling", "--out",
-                        str(tmp_path)], capture_output=True, text=True, timeout=300)
-    assert p.returncode == 0, p.stderr[-2000:]
+                fake_run(tmp_path / f"{strategy}_{task}_s{seed}", center, seed, curves)
+    summarize(tmp_path)
     pngs = sorted(f.name for f in tmp_path.glob("*.png"))
     expected = ["heatmaps_blocks.png", "heatmaps_visits.png", "n_step_boxplots.png"]
     assert pngs == sorted(expected + ["training_curves.png"] * curves)
-    assert ("0 of 12 runs kept training_curves.npz" in p.stdout) != curves
+    assert ("0 of 12 runs kept training_curves.npz" in capsys.readouterr().out) != curves

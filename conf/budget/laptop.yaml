@@ -10,7 +10,7 @@ budget:
   sensor_episodes: 750
   n_rounds: 1
   n_test: 10000
-  planner_n_test: 1000  # the planner's row, per run; reproduce.py gives the OC runs 10 000
+  planner_n_test: 1000  # the planner's row, per run; the reproduction's OC runs of seed 0: 10 000
   num_envs: 32
   frames_per_env: 8
   checkpoint_every: 500

@@ -4,7 +4,7 @@
 # paper's uniform ε-greedy exploration and with ALOHA-weighted exploration (variant files in
 # conf/study/djcc_team/), 3 seeds, at the laptop budget with 10 000 test episodes (36 runs). The
 # independent learners on SPEC's window reward, the paper's, are the committed reproduction's
-# djcc_* runs (experiments/results/runs/).
+# djcc_* runs (experiments/results/reproduce/).
 #   python -m cppomdp_rl -m +study=djcc_team hydra/launcher=local_parallel
 # Results: experiments/results/djcc_team/ and docs/results/djcc_team.md (cppomdp_rl/study.py).
 defaults:

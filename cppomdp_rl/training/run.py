@@ -143,7 +143,7 @@ def write_outputs(cfg: TrainConfig, trainer: Trainer, learned: dict, planner: di
     name = f"{cfg.strategy.name.upper()} · {cfg.env.task}"
     curves = [(p.tag, curve(trainer.curves[p.index], max(50, len(trainer.curves[p.index]) // 40)))
               for p in trainer.phases]
-    # Every training episode's N_step by phase, for curves pooled over seeds (experiments/reproduce.py).
+    # Every training episode's N_step by phase, for curves pooled over seeds (cppomdp_rl/reproduction.py).
     np.savez_compressed(run_dir / "training_curves.npz",
                         **{p.tag: np.asarray(trainer.curves[p.index], dtype=np.int16) for p in trainer.phases})
     if cfg.figures:

@@ -1,0 +1,26 @@
+# @package _global_
+# The ten settings at Table II's budget (conf/budget/paper.yaml: 100 000 robot and 500 000 sensor
+# episodes per phase, 2 rounds, N_test 10 000), seed 0, the reproduction's variant files
+# (conf/study/reproduce/). A JCC setting takes hours on one core: run one at a time, with its
+# training folder outside the work tree, e.g.
+#   python -m cppomdp_rl -m +study=paper_budget +study/reproduce=cjcc_muling study.runs_dir=$HOME/runs
+# Results: experiments/results/paper_budget/ and docs/results/paper_budget.md.
+defaults:
+  - override /budget: paper
+study:
+  name: paper_budget
+  run: ${experiment}_s${seed}
+  summary: cppomdp_rl.reproduction:summarize
+threads: 1
+progress: false
+hydra:
+  sweep:
+    dir: ${study.runs_dir}/${study.name}
+    subdir: ${study.run}
+  sweeper:
+    params:
+      +study/reproduce: cjcc_muling,cjcc_debris,djcc_muling,djcc_debris,oc_muling,oc_debris,cc_muling,cc_debris,rc_muling,rc_debris
+      seed: 0
+  callbacks:
+    study:
+      _target_: cppomdp_rl.study.StudyCallback

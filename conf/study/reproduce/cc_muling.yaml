@@ -1,0 +1,4 @@
+# @package _global_
+# CC on muling, as `+experiment=cc_muling`.
+defaults:
+  - /experiment: cc_muling

@@ -1,0 +1,7 @@
+# @package _global_
+# OC on muling, as `+experiment=oc_muling`.
+defaults:
+  - /experiment: oc_muling
+budget:
+  # The table's oracle-planner row comes from seed 0, on N_test episodes (0); other seeds measure 1 000.
+  planner_n_test: ${seed0_else:${seed},0,1000}

@@ -1,0 +1,4 @@
+# @package _global_
+# RC on muling, as `+experiment=rc_muling`.
+defaults:
+  - /experiment: rc_muling

@@ -144,8 +144,10 @@ def add_provenance(out: Path, kept: list[str]) -> None:
     root = Path(__file__).resolve().parent.parent
     git = lambda *a: subprocess.run(["git", *a], capture_output=True, text=True, cwd=root).stdout.strip()  # noqa: E731
     dirty = git("status", "--porcelain", "--untracked-files=no", "--", "cppomdp_rl", "conf", "pyproject.toml")
-    with open(out / "PROVENANCE.md", "a") as f:
-        f.write(f"## {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}\n\n"
+    path = out / "PROVENANCE.md"
+    gap = "\n" if path.is_file() and not path.read_text().endswith("\n\n") else ""
+    with open(path, "a") as f:
+        f.write(f"{gap}## {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}\n\n"
                 f"command: `python -m cppomdp_rl {' '.join(sys.argv[1:])}`\n\n"
                 f"commit: {git('rev-parse', 'HEAD') or 'unknown'}"
                 f"{' (with uncommitted changes to the code or configs)' if dirty else ''}\n\n"

@@ -228,23 +228,31 @@ class DQNLearner:
         return float(self.egreedy.eps)
 
     # ------------------------------------------------------------------ data and updates
+    def _learns_from(self) -> str:
+        """Whose reward and done flags the loss reads: the group's own ("next", group, *), one per
+        agent; a mixing learner's are the team's (learners/mixers.py)."""
+        return self.group
+
     def transitions(self, batch: TensorDictBase) -> TensorDictBase:
         """The group's (o, a, r, o', done, terminated) from a collected batch, flattened."""
         k = self.keys
         g = self.group
+        who = self._learns_from()
         out = TensorDict(
             {
                 k["observation"]: batch.get(k["observation"]),
                 k["action"]: batch.get(k["action"]),
                 ("next", g, "observation"): batch.get(("next", g, "observation")),
-                ("next", g, "reward"): batch.get(("next", g, "reward")),
+                ("next", who, "reward"): batch.get(("next", who, "reward")),
             },
             batch_size=batch.batch_size,
         )
-        reward_shape = out.get(("next", g, "reward")).shape
+        per_agent = who == g and len(self.shape)  # the env's flags are per grid: one per agent here
+        reward_shape = out.get(("next", who, "reward")).shape
         for flag in ("done", "terminated"):
-            out.set(("next", g, flag), batch.get(("next", flag)).unsqueeze(-2).expand(reward_shape)
-                    if len(self.shape) else batch.get(("next", flag)))
+            v = batch.get(("next", flag))
+            out.set(("next", g, flag) if who == g else ("next", flag),
+                    v.unsqueeze(-2).expand(reward_shape) if per_agent else v)
         if self.multistep is not None:
             out = self._n_step(out)
         return out.reshape(-1)

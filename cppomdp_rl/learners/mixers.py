@@ -16,7 +16,6 @@ Both bootstrap from the target networks' own greedy joint action (`QMixerLoss`: 
 from __future__ import annotations
 
 import torch
-from tensordict import TensorDict, TensorDictBase
 from tensordict.nn import TensorDictModule
 from torch import nn
 from torchrl.modules.models.multiagent import QMixer, VDNMixer
@@ -63,9 +62,9 @@ def mixer_network(kind: str, n_agents: int, aoi_max: int, N: int, embed_dim: int
 class MixingLearner(DQNLearner):
     """`DQNLearner` for the sensor group with a mixed joint value (`sensors.learner=vdn|qmix`).
 
-    Only the loss and the transitions differ: exploration, target updates, the optimizer (over the
-    buoys' networks and the mixer together), the replay buffer and the checkpoint state are the
-    independent learner's."""
+    Only the loss and the reward it learns from differ: exploration, target updates, the optimizer
+    (over the buoys' networks and the mixer together), the replay buffer and the checkpoint state
+    are the independent learner's."""
 
     def _make_loss(self):
         c, k, e = self.cfg, self.keys, self.env_cfg
@@ -82,17 +81,8 @@ class MixingLearner(DQNLearner):
         return [*self.loss.local_value_network_params.values(True, True),
                 *self.loss.mixer_network_params.values(True, True)]
 
-    def transitions(self, batch: TensorDictBase) -> TensorDictBase:
-        """(o, a, r_team, o', done, terminated) of the whole group per window, flattened."""
-        g = self.group
-        return TensorDict({
-            (g, "observation"): batch.get((g, "observation")),
-            (g, "action"): batch.get((g, "action")),
-            ("next", g, "observation"): batch.get(("next", g, "observation")),
-            ("next", "team", "reward"): batch.get(("next", "team", "reward")),
-            ("next", "done"): batch.get(("next", "done")),
-            ("next", "terminated"): batch.get(("next", "terminated")),
-        }, batch_size=batch.batch_size).reshape(-1)
+    def _learns_from(self) -> str:
+        return "team"  # ("next", "team", "reward") and the env's own done flags
 
 
 __all__ = ["MIXERS", "MixingLearner", "WithTeamState", "mixer_network"]

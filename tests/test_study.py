@@ -137,3 +137,26 @@ def sweep_overrides(study: str, recorded: dict) -> list[str]:
     flat = flatten(recorded)
     return [f"{k}={flat[k]}" for k in sweep_params(study) if not k.startswith("+") and k != "seed"] + \
         [f"seed={recorded['seed']}"]
+
+
+def first_job(study: str) -> list[str]:
+    """Overrides that pin each key a study sweeps to its first value (a glob: its first variant file)."""
+    out = []
+    for key, values in sweep_params(study).items():
+        values = str(values)
+        if values.startswith("glob("):
+            values = sorted(p.stem for p in (REPO / "conf" / "study" / key.split("/", 1)[1]).glob("*.yaml"))[0]
+        out.append(f"{key}={values.split(',')[0]}")
+    return out
+
+
+@pytest.mark.parametrize("study", [s for s in STUDIES if s not in ("kp_eta", "reproduce")])  # those two: above,
+def test_each_study_runs_its_first_job_end_to_end_at_the_smoke_budget(tmp_path, study):  # and test_reproduce.py
+    p = cli("-m", f"+study={study}", *first_job(study), "budget=smoke", "budget.robot_episodes=16",
+            "budget.sensor_episodes=16", "budget.n_test=16", "study.runs_dir=runs", "study.results_dir=results",
+            "study.page=pages", cwd=tmp_path, timeout=900)
+    assert p.returncode == 0, p.stderr[-3000:]
+    kept = [d for d in (tmp_path / "results" / study).iterdir() if (d / "results.json").is_file()]
+    assert len(kept) == 1 and (kept[0] / "checkpoints" / "policy.pt").is_file(), kept
+    assert (tmp_path / "pages" / f"{study}.md").is_file()
+    assert f"runs kept by this call: {kept[0].name}" in (tmp_path / "results" / study / "PROVENANCE.md").read_text()

@@ -3,6 +3,7 @@
     python -m cppomdp_rl -m +experiment=djcc_muling env.K_p=3,5,10 env.eta=0.5,1,2
     python -m cppomdp_rl.report multirun/djcc_muling/<time>
     python -m cppomdp_rl.report --study kp_eta     # a study's kept runs and docs/results/kp_eta.md
+    python -m cppomdp_rl.report --study kp_eta --keep-from experiments/runs   # keep its finished runs first
 
 Every `results.json` below the directory is one row; the swept keys are the config keys whose
 values differ between rows. Writes <dir>/report.csv and <dir>/report.png, and <dir>/report.md:
@@ -158,20 +159,30 @@ def main(argv=None) -> int:
     ap.add_argument("root", nargs="?", type=Path, help="a multirun directory (or a study's kept runs)")
     ap.add_argument("--study", help="a study's name: its kept runs (experiments/results/<study>) and its page "
                                     "(docs/results/<study>.md) are rewritten")
+    ap.add_argument("--keep-from", type=Path, metavar="RUNS_DIR",
+                    help="with --study: first keep the study's finished runs from RUNS_DIR/<study>/ (a study "
+                         "still running, or trained in another checkout), with a PROVENANCE.md entry")
     a = ap.parse_args(argv)
     if (a.root is None) == (a.study is None):
         ap.error("give a directory or --study NAME")
+    if a.keep_from is not None and (a.study is None or not (a.keep_from / a.study).is_dir()):
+        ap.error(f"--keep-from {a.keep_from}: needs --study NAME and a folder {a.keep_from}/<NAME>/")
     try:
         if a.study:
             from .config import StudyConfig
 
             where = StudyConfig()  # the default folders a study keeps its runs and its page in
             root, page = Path(where.results_dir) / a.study, Path(where.page) / f"{a.study}.md"
-            write_study(a.study, root, page)
-            print(f"wrote {root}/report.csv, {root}/report.png and {page}")
-            from .study import study_summary, summary_function
+            from .study import collect, study_summary, summary_function
 
             summary = study_summary(a.study)
+            if a.keep_from is not None:  # collect writes the report, the page and the summary
+                kept = collect(a.study, a.keep_from, Path(where.results_dir), Path(where.page), summary,
+                               command=f"python -m cppomdp_rl.report {' '.join(argv if argv is not None else sys.argv[1:])}")
+                print(f"kept {len(kept)} new run(s) in {root}: {', '.join(kept) or 'none'}; wrote {page}")
+                return 0
+            write_study(a.study, root, page)
+            print(f"wrote {root}/report.csv, {root}/report.png and {page}")
             if summary:  # the study's own table and figures (reproduce: the paper's)
                 summary_function(summary)(root)
                 print(f"and {root}'s summary ({summary})")

@@ -139,7 +139,7 @@ def study_summary(name: str) -> Optional[str]:
     return OmegaConf.load(path).get("study", {}).get("summary") if path.is_file() else None
 
 
-def add_provenance(out: Path, kept: list[str]) -> None:
+def add_provenance(out: Path, kept: list[str], command: Optional[str] = None) -> None:
     """One entry in <out>/PROVENANCE.md per call that kept runs: a later call may only add runs."""
     root = Path(__file__).resolve().parent.parent
     git = lambda *a: subprocess.run(["git", *a], capture_output=True, text=True, cwd=root).stdout.strip()  # noqa: E731
@@ -148,7 +148,7 @@ def add_provenance(out: Path, kept: list[str]) -> None:
     gap = "\n" if path.is_file() and not path.read_text().endswith("\n\n") else ""
     with open(path, "a") as f:
         f.write(f"{gap}## {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}\n\n"
-                f"command: `python -m cppomdp_rl {' '.join(sys.argv[1:])}`\n\n"
+                f"command: `{command or 'python -m cppomdp_rl ' + ' '.join(sys.argv[1:])}`\n\n"
                 f"commit: {git('rev-parse', 'HEAD') or 'unknown'}"
                 f"{' (with uncommitted changes to the code or configs)' if dirty else ''}\n\n"
                 f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs\n\n"
@@ -156,7 +156,7 @@ def add_provenance(out: Path, kept: list[str]) -> None:
 
 
 def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Path],
-            summary: Optional[str] = None) -> list[str]:
+            summary: Optional[str] = None, command: Optional[str] = None) -> list[str]:
     """Keeps the study's finished runs that are not kept yet, then writes its report and page and
     calls its `summary` function. Returns the names of the runs it kept."""
     from . import report
@@ -174,7 +174,7 @@ def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Pat
         if summary:
             summary_function(summary)(out)
     if newly:
-        add_provenance(out, newly)
+        add_provenance(out, newly, command)
     return newly
 
 

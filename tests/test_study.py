@@ -34,6 +34,17 @@ def test_kp_eta_smoke_study_end_to_end_then_trains_nothing(tmp_path):
     assert f"| {run} | cjcc_debris |" in page and "`env.K_p=2`" in page
     assert page == study_page("kp_eta", tmp_path / "results" / "kp_eta", tmp_path / "pages" / "kp_eta.md")
 
+    # Kept again from its training folder by `report --keep-from` (a study still running elsewhere),
+    # into report's default folders: the same files, and a PROVENANCE entry naming that command.
+    p = cli("--study", "kp_eta", "--keep-from", "runs", cwd=tmp_path, module="cppomdp_rl.report")
+    assert p.returncode == 0, p.stderr[-3000:]
+    again = tmp_path / "experiments" / "results" / "kp_eta"
+    assert tree_digest(again / run) == tree_digest(kept)
+    assert (tmp_path / "docs" / "results" / "kp_eta.md").is_file()
+    assert "report --study kp_eta --keep-from runs`" in (again / "PROVENANCE.md").read_text()
+    p = cli("--study", "kp_eta", "--keep-from", "nowhere", cwd=tmp_path, module="cppomdp_rl.report")
+    assert p.returncode == 2 and "--keep-from nowhere: needs --study NAME and a folder nowhere/<NAME>/" in p.stderr
+
     # Again, with no training folder left (a fresh clone holds only the kept runs): nothing trains.
     before = tree_digest(tmp_path / "results")
     p = cli("-m", "+study=kp_eta", *SMOKE, "study.runs_dir=elsewhere", cwd=tmp_path)

@@ -173,7 +173,7 @@ def main(argv=None) -> int:
 
             where = StudyConfig()  # the default folders a study keeps its runs and its page in
             root, page = Path(where.results_dir) / a.study, Path(where.page) / f"{a.study}.md"
-            from .study import collect, study_summary, summary_function
+            from .study import collect, study_summary, write_outputs
 
             summary = study_summary(a.study)
             if a.keep_from is not None:  # collect writes the report, the page and the summary
@@ -181,11 +181,8 @@ def main(argv=None) -> int:
                                command=f"python -m cppomdp_rl.report {' '.join(argv if argv is not None else sys.argv[1:])}")
                 print(f"kept {len(kept)} new run(s) in {root}: {', '.join(kept) or 'none'}; wrote {page}")
                 return 0
-            write_study(a.study, root, page)
-            print(f"wrote {root}/report.csv, {root}/report.png and {page}")
-            if summary:  # the study's own table and figures (reproduce: the paper's)
-                summary_function(summary)(root)
-                print(f"and {root}'s summary ({summary})")
+            write_outputs(a.study, root, Path(where.page), summary)  # (reproduce's summary: the paper's table)
+            print(f"wrote {root}/report.csv, {root}/report.png and {page}" + (f", and {summary}'s" if summary else ""))
             return 0
         rows, swept = write(a.root)
     except ValueError as e:

@@ -155,12 +155,19 @@ def add_provenance(out: Path, kept: list[str], command: Optional[str] = None) ->
                 f"runs kept by this call: {', '.join(kept)}\n\n")
 
 
+def write_outputs(name: str, out: Path, page_dir: Optional[Path], summary: Optional[str] = None) -> None:
+    """From a study's kept runs in `out`: its report and page (cppomdp_rl/report.py), then its own summary."""
+    from . import report
+
+    report.write_study(name, out, page_dir / f"{name}.md" if page_dir else None)
+    if summary:
+        summary_function(summary)(out)
+
+
 def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Path],
             summary: Optional[str] = None, command: Optional[str] = None) -> list[str]:
     """Keeps the study's finished runs that are not kept yet, then writes its report and page and
     calls its `summary` function. Returns the names of the runs it kept."""
-    from . import report
-
     out = results_dir / name
     newly = []
     for results in sorted((runs_dir / name).glob("*/results.json")):
@@ -170,9 +177,7 @@ def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Pat
             keep(run, out / run.name)
             newly.append(run.name)
     if out.is_dir() and any(out.glob("*/results.json")):
-        report.write_study(name, out, page_dir / f"{name}.md" if page_dir else None)
-        if summary:
-            summary_function(summary)(out)
+        write_outputs(name, out, page_dir, summary)
     if newly:
         add_provenance(out, newly, command)
     return newly
@@ -197,4 +202,4 @@ class StudyCallback(Callback):
               + (f"; page {Path(s.page) / (s.name + '.md')}" if s.page else ""))
 
 
-__all__ = ["plan", "keep", "collect", "summary_function", "study_summary", "add_provenance", "differences", "disagreement", "set_aside_unstarted", "StudyCallback"]
+__all__ = ["plan", "keep", "collect", "write_outputs", "summary_function", "study_summary", "add_provenance", "differences", "disagreement", "set_aside_unstarted", "StudyCallback"]

@@ -9,6 +9,10 @@ With run_dir, the run's saved policies (checkpoints/policy.pt) act greedily with
 its last phase, on the run's own env config (`robot=belief` swaps the learned robot for the belief
 planner, to see what the learned sender's deliveries are worth to it); `out=<file.json>` also
 writes the figures as JSON.
+
+    python -m cppomdp_rl.evaluate -m +study=belief_planner
+
+runs an evaluation study (cppomdp_rl/evaluation_study.py): one row per job, then its table and page.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ from hydra.core.config_store import ConfigStore
 from .cli import run_cli
 
 from .envs import EnvConfig
+from .evaluation_study import EvaluationStudyConfig, row_path
 from .planners import PLANNERS, RandomRobot
 
 ROBOTS = ("random", *PLANNERS)
@@ -45,6 +50,7 @@ class EvaluateConfig:
     threads: int = 0  # torch intra-op threads, as in training; 0 keeps torch's default
     out: Optional[str] = None
     env: EnvConfig = field(default_factory=EnvConfig)
+    study: EvaluationStudyConfig = field(default_factory=EvaluationStudyConfig)
 
 
 ConfigStore.instance().store(name="evaluate_schema", node=EvaluateConfig)
@@ -76,6 +82,7 @@ def load_run(run_dir: Path, device: str = "cpu"):
 
 
 def run(ec: EvaluateConfig) -> dict:
+    from .evaluation_study import write_row
     from .senders import make_sender
     from .training.evaluation import evaluate
 
@@ -109,7 +116,15 @@ def run(ec: EvaluateConfig) -> dict:
         robot = RandomRobot(seed=ec.seed)
     else:
         robot = name  # a planner: evaluate() builds it on the env it plans in
+    row = study_row(ec, env_cfg, name)
+    if row and row[1] is not None:
+        print(f"{row[0]}: already done (N_step median {row[1]['n_step_p50']:.0f}); nothing evaluated")
+        return row[1]
     res = evaluate(env_cfg, robot, sender, ec.n_test, ec.num_envs, ec.seed, ec.device, ec.env_backend)
+    if row:
+        labels = dict(task=env_cfg.task, drift_power=env_cfg.drift_power, information=ec.study.information,
+                      robot=name, variant=ec.study.variant)
+        write_row(row[0], ec, labels, res)
     print(f"{label}: {res['episodes']} episodes")
     print("N_step mean {n_step_mean:.2f}  p5 {n_step_p5:.0f}  p25 {n_step_p25:.0f}  median {n_step_p50:.0f}  "
           "p75 {n_step_p75:.0f}  p95 {n_step_p95:.0f}  success {success_rate:.1%}  "
@@ -117,6 +132,22 @@ def run(ec: EvaluateConfig) -> dict:
     if ec.out:
         Path(ec.out).write_text(json.dumps({k: v for k, v in res.items() if k != "n_step_all"}, indent=1))
     return res
+
+
+def study_row(ec: EvaluateConfig, env_cfg: EnvConfig, robot: str):
+    """(row path, its recorded figures or None) of an evaluation study's job; None outside a study.
+    A study's label keys are checked here, before the (long) evaluation starts."""
+    if ec.study.name is None:
+        return None
+    from .evaluation_study import done
+
+    if ec.study.kind != "evaluation":
+        raise ValueError(f"study.kind={ec.study.kind!r} is invalid: `python -m cppomdp_rl.evaluate` runs "
+                         "evaluation studies ('evaluation'); training studies run with `python -m cppomdp_rl`")
+    if not ec.study.information:
+        raise ValueError("study.information='' is invalid: an evaluation study's variant labels its row")
+    path = row_path(ec.study, env_cfg.task, env_cfg.drift_power)
+    return path, done(path, ec)
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="evaluate")

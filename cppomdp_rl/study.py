@@ -139,8 +139,9 @@ def study_summary(name: str) -> Optional[str]:
     return OmegaConf.load(path).get("study", {}).get("summary") if path.is_file() else None
 
 
-def add_provenance(out: Path, kept: list[str], command: Optional[str] = None) -> None:
-    """One entry in <out>/PROVENANCE.md per call that kept runs: a later call may only add runs."""
+def add_provenance(out: Path, kept: list[str], command: Optional[str] = None, what: str = "runs kept") -> None:
+    """One entry in <out>/PROVENANCE.md per call that kept runs (or added an evaluation study's rows):
+    a later call may only add runs."""
     root = Path(__file__).resolve().parent.parent
     git = lambda *a: subprocess.run(["git", *a], capture_output=True, text=True, cwd=root).stdout.strip()  # noqa: E731
     dirty = git("status", "--porcelain", "--untracked-files=no", "--", "cppomdp_rl", "conf", "pyproject.toml")
@@ -152,7 +153,7 @@ def add_provenance(out: Path, kept: list[str], command: Optional[str] = None) ->
                 f"commit: {git('rev-parse', 'HEAD') or 'unknown'}"
                 f"{' (with uncommitted changes to the code or configs)' if dirty else ''}\n\n"
                 f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs\n\n"
-                f"runs kept by this call: {', '.join(kept)}\n\n")
+                f"{what} by this call: {', '.join(kept)}\n\n")
 
 
 def write_outputs(name: str, out: Path, page_dir: Optional[Path], summary: Optional[str] = None) -> None:

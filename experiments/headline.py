@@ -67,7 +67,7 @@ def table() -> str:
     lines = [
         "N_step on the greedy test episodes: median [5th–95th percentile], success (episodes finished "
         "before K = 100), seeds pooled. Laptop: `make reproduce`; Table II: "
-        "`python -m cppomdp_rl -m +study=paper_budget`; belief planner: `python experiments/belief_planner.py`.",
+        "`python -m cppomdp_rl -m +study=paper_budget`; belief planner: `python -m cppomdp_rl.evaluate -m +study=belief_planner`.",
         "",
         "| task | setting | paper median | laptop budget | Table II budget | belief planner, same information |",
         "|---|---|---|---|---|---|",

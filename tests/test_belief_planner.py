@@ -2,10 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
-import json
-from pathlib import Path
-
 import pytest
 import torch
 from torchrl.envs.utils import step_mdp
@@ -90,16 +86,3 @@ def test_evaluate_puts_the_planner_beside_a_runs_learned_sender(smoke_run):
     assert planner["success_rate"] > learned["success_rate"] + 0.3  # a smoke-trained robot barely moves
     with pytest.raises(ValueError, match="robot='nope'"):
         run(EvaluateConfig(run_dir=str(run_dir), robot="nope", n_test=4, num_envs=4))
-
-
-def test_the_study_script_writes_one_row_per_setting(tmp_path):
-    script = Path(__file__).resolve().parents[1] / "experiments" / "belief_planner.py"
-    spec = importlib.util.spec_from_file_location("belief_planner_study", script)
-    study = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(study)
-    study.main(["--n-test", "4", "--num-envs", "4", "--out", str(tmp_path)])
-    rows = json.loads((tmp_path / "results.json").read_text())["rows"]
-    cjcc_runs = sum(1 for task in ("debris", "muling") for _ in study.RUNS.glob(f"cjcc_{task}_s*"))
-    assert len(rows) == 3 * (len(study.INFORMATION) + 1) + cjcc_runs  # debris, muling x 2 drifts; OC twice
-    assert all(r["episodes"] == 4 for r in rows)
-    assert (tmp_path / "summary.md").read_text().count("\n| ") == len(rows) + 1  # header + rows

@@ -13,7 +13,8 @@ from cppomdp_rl.study import disagreement, plan
 from cppomdp_rl.study_page import study_page
 
 REPO = Path(__file__).resolve().parent.parent
-STUDIES = sorted(p.stem for p in (REPO / "conf" / "study").glob("*.yaml"))
+STUDIES = sorted(p.stem for p in (REPO / "conf" / "study").glob("*.yaml")  # training studies (evaluation
+                 if "kind: evaluation" not in p.read_text())             # ones: test_evaluation_study.py)
 SMOKE = ("budget=smoke", "+study/kp_eta=cjcc", "env.K_p=2", "study.runs_dir=runs",
          "study.results_dir=results", "study.page=pages")
 

@@ -7,7 +7,7 @@ defaults:
   - scenario: muling
   - link: ideal           # env.link: ideal (the paper), erasure or gilbert_elliott; env.link.delay
   - strategy: cjcc        # after the learners: a strategy may tune them (djcc does)
-  - budget: fast          # last: a budget may override robot.* / sensors.* (smoke, paper)
+  - budget: fast          # last: a budget picks the learner presets it needs (conf/learner/tuned/)
   - override hydra/job_logging: stdout
   - _self_
 

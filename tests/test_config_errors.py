@@ -17,10 +17,10 @@ BASE = ("+experiment=djcc_muling", "budget=smoke", "progress=false")
 # ----------------------------------------------------------------------------- composition order
 def test_budget_overrides_learner_defaults_and_the_command_line_overrides_both():
     smoke = smoke_cfg("djcc_muling")
-    for group in (smoke.robot, smoke.sensors):  # conf/budget/smoke.yaml, not conf/learner/dqn.yaml
+    for group in (smoke.robot, smoke.sensors):  # conf/learner/tuned/smoke.yaml, not conf/learner/dqn.yaml
         assert (group.batch_size, group.updates_per_batch, group.warmup, group.buffer_size) == (32, 1, 64, 4096)
     paper = compose_cfg("+experiment=cjcc_debris", "budget=paper")
-    assert (paper.robot.updates_per_batch, paper.robot.width) == (32, 32)  # conf/budget/paper.yaml
+    assert (paper.robot.updates_per_batch, paper.robot.width) == (32, 32)  # conf/learner/tuned/paper_robot.yaml
     assert paper.robot.lr == paper.sensors.lr == 1e-3  # the learner's default: paper.yaml leaves it
     assert (paper.budget.robot_episodes, paper.budget.sensor_episodes, paper.budget.n_test) == (100_000, 500_000, 10_000)
     cli_wins = compose_cfg("+experiment=cjcc_debris", "budget=paper", "robot.lr=0.01", "env.K_p=3")

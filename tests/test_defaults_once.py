@@ -24,3 +24,29 @@ def test_the_primary_config_sets_only_interpolations():
     assert flat, "expected the run name and the channel binding"
     for key, value in flat:
         assert isinstance(value, str) and value.startswith("${"), f"conf/config.yaml sets {key}={value!r}: a default"
+
+
+def test_budgets_set_no_learner_keys_and_presets_repeat_no_default():
+    """A budget holds the experiment's budget (and the reward choice it needs); the learner settings
+    it needs are presets in conf/learner/tuned/, chosen in its defaults list, each value a change from
+    DQNConfig's default (a preset that repeated a default would hide a later change of it)."""
+    from dataclasses import fields
+
+    from cppomdp_rl.learners.dqn import DQNConfig
+
+    default = {f.name: f.default for f in fields(DQNConfig)}
+    presets = {p.stem for p in (CONF / "learner" / "tuned").glob("*.yaml")}
+    used = set()
+    for path in sorted((CONF / "budget").glob("*.yaml")):
+        cfg = OmegaConf.load(path)
+        assert not {"robot", "sensors"} & set(cfg), f"{path.name} sets learner keys: move them to conf/learner/tuned/"
+        assert set(cfg) - {"defaults"} <= {"budget", "env"}, f"{path.name} sets {sorted(set(cfg))}"
+        chosen = {str(k): v for entry in cfg.defaults if not isinstance(entry, str) for k, v in entry.items()}
+        assert set(chosen) == {"/learner/tuned@robot", "/learner/tuned@sensors"}, path.name
+        used |= set(chosen.values())
+    assert used == presets  # no preset is left unused
+    for name in sorted(presets):
+        cfg = OmegaConf.to_container(OmegaConf.load(CONF / "learner" / "tuned" / f"{name}.yaml"))
+        for key, value in cfg.items():
+            assert key in default, f"learner/tuned/{name}.yaml: {key} is not a DQNConfig key"
+            assert value != default[key], f"learner/tuned/{name}.yaml repeats DQNConfig's default {key}={value!r}"

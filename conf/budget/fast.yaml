@@ -1,6 +1,10 @@
 # @package _global_
 # The default (`make run`): one experiment in minutes on a 2-core CPU. Same learner and reward
 # choices as budget=laptop (see there and docs/fidelity.md), two rounds, 2 000 test episodes.
+defaults:
+  - /learner/tuned@robot: short_robot     # the learner settings this budget needs (conf/learner/tuned/)
+  - /learner/tuned@sensors: fast_sensors
+  - _self_
 budget:
   name: fast
   robot_episodes: 1500
@@ -13,8 +17,3 @@ budget:
   eval_envs: 500
 env:
   retreat_penalty: true
-robot:
-  width: 32
-  updates_per_batch: 8
-sensors:
-  width: 32

@@ -1,9 +1,12 @@
 # @package _global_
 # `make reproduce`: all ten settings on a 2-core CPU (docs/findings.md). One round
-# (robot with the predetermined sender, then sensors, then the final robot phase), N_test = 10 000.
-# Learner and reward choices for short budgets, each measured on OC muling, 1 500 episodes
-# (docs/findings.md): conv width 32 (2.7x cheaper per step than Table I's 64) with 8 gradient steps per
-# batch, and env.retreat_penalty, without which the robot learns to step toward a goal and back.
+# (robot with the predetermined sender, then sensors, then the final robot phase), N_test = 10 000,
+# with env.retreat_penalty (measured on OC muling at 1 500 episodes, docs/findings.md): without it
+# the robot learns to step toward a goal and back.
+defaults:
+  - /learner/tuned@robot: short_robot     # the learner settings this budget needs (conf/learner/tuned/)
+  - /learner/tuned@sensors: laptop_sensors
+  - _self_
 budget:
   name: laptop
   robot_episodes: 1500
@@ -17,9 +20,3 @@ budget:
   eval_envs: 1000
 env:
   retreat_penalty: true
-robot:
-  width: 32
-  updates_per_batch: 8
-sensors:
-  width: 32
-  updates_per_batch: 16  # a sensor phase yields one transition per K_p slots: replay it more

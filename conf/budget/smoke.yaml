@@ -1,5 +1,9 @@
 # @package _global_
 # Seconds: for tests and a first look. Learns nothing worth reporting.
+defaults:
+  - /learner/tuned@robot: smoke     # the learner settings this budget needs (conf/learner/tuned/)
+  - /learner/tuned@sensors: smoke
+  - _self_
 budget:
   name: smoke
   robot_episodes: 16
@@ -10,5 +14,3 @@ budget:
   frames_per_env: 8
   checkpoint_every: 8
   eval_envs: 8
-robot: {batch_size: 32, updates_per_batch: 1, warmup: 64, buffer_size: 4096}
-sensors: {batch_size: 32, updates_per_batch: 1, warmup: 64, buffer_size: 4096}

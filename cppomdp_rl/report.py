@@ -16,6 +16,7 @@ from __future__ import annotations
 import csv
 import json
 import sys
+from collections import Counter
 from pathlib import Path
 
 METRICS = ("n_step_mean", "n_step_p5", "n_step_p25", "n_step_p50", "n_step_p75", "n_step_p95", "success_rate",
@@ -42,7 +43,10 @@ def collect(root: Path) -> tuple[list[dict], list[str]]:
         rows.append(row)
         configs.append(cfg)
     ignore = {"resume", "progress", "figures"}
-    swept = sorted(k for k in configs[0] if k not in ignore and len({json.dumps(c.get(k)) for c in configs}) > 1)
+    # A key that some records lack was added to the schema after them, with a default that keeps the
+    # old behaviour (as a study's re-run compares, cppomdp_rl/study.py): it is not a swept dimension.
+    shared = set.intersection(*(set(c) for c in configs))
+    swept = sorted(k for k in shared if k not in ignore and len({json.dumps(c[k]) for c in configs}) > 1)
     for row, cfg in zip(rows, configs):
         row.update({k: cfg.get(k) for k in swept})
     return rows, swept
@@ -79,14 +83,21 @@ def plot(rows: list[dict], swept: list[str], path: Path) -> None:
                                       for r in rows)]
     x_key = numeric[0] if numeric else None
     others = [k for k in dims if k != x_key]
+    # A line's label: its experiment and the keys where it differs from the most common value, so a
+    # study of unrelated variants reads as what each variant changes.
+    common = {k: Counter(json.dumps(r.get(k)) for r in rows).most_common(1)[0][0] for k in others}
     lines: dict = {}
     for i, r in enumerate(rows):
-        label = ", ".join([r["experiment"], *(f"{k}={r.get(k)}" for k in others)])
+        label = ", ".join([r["experiment"], *(f"{k}={r.get(k)}" for k in others
+                                              if len(others) == 1 or json.dumps(r.get(k)) != common[k])])
         x = r[x_key] if x_key else i
         lines.setdefault(label, {}).setdefault(x, []).append(r)
     panels = [("n_step_p50", "$N_{step}$ median (bars: 25th–75th)"), ("transmissions_per_comm_slot",
               "transmissions / comm slot"), ("collisions_per_comm_slot", "collisions / comm slot")]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    ncol = 3 if max(map(len, lines), default=0) < 45 else 1
+    legend_rows = -(-len(lines) // ncol)
+    height = 3.8 + 0.2 * legend_rows  # the legend, below the panels, gets room of its own
+    fig, axes = plt.subplots(1, 3, figsize=(13, height))
     for label, by_x in lines.items():
         xs = sorted(by_x)
         for ax, (key, _) in zip(axes, panels):
@@ -101,8 +112,9 @@ def plot(rows: list[dict], swept: list[str], path: Path) -> None:
         ax.set_xlabel(x_key or "run")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=6)
-    fig.tight_layout()
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=7, frameon=False)
+    fig.tight_layout(rect=(0, (0.2 * legend_rows + 0.15) / height, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

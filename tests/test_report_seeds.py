@@ -33,3 +33,18 @@ def test_report_md_pools_seeds_per_setting(tmp_path):
         point, lo, hi = (float(x) for x in row.split("|")[4].replace("[", "").replace("]", "").replace(",", "").split())
         assert point == round(iqm, 1) and lo <= iqm <= hi
         assert "| 100% [100%, 100%] |" in row  # every fake episode finished before K
+
+
+def test_a_key_older_records_lack_is_not_a_swept_dimension(tmp_path):
+    """Runs recorded before a schema key existed lack it: that is no setting of its own (the study's
+    re-run makes the same choice), so K_p alone is swept and the seeds of one K_p pool together."""
+    for i, (seed, k_p) in enumerate([(0, 3), (1, 3), (0, 5)]):
+        fake_run(tmp_path / str(i), seed, k_p, [30] * 10)
+    newer = json.loads((tmp_path / "0" / "results.json").read_text())
+    newer["config"]["sensors"] = {"credit": "window"}  # a key added to the schema after runs 1 and 2
+    (tmp_path / "0" / "results.json").write_text(json.dumps(newer))
+    rows, swept = report.collect(tmp_path)
+    assert swept == ["env.K_p", "seed"]
+    assert report.main([str(tmp_path)]) == 0
+    table = [line for line in (tmp_path / "report.md").read_text().splitlines() if line.startswith("| ")][1:]
+    assert len(table) == 2 and table[0].startswith("| 3 | cc_muling | 2 |")

@@ -64,3 +64,28 @@ def test_report_names_a_broken_results_json(content, tmp_path, capsys):
     err = capsys.readouterr().err
     assert f"error: {path} is not a finished run's results.json" in err, err
     assert not (tmp_path / "sweep" / "report.csv").exists()
+
+
+def test_block_repeat_rate_counts_a_block_sent_again_at_the_next_communication_slot():
+    """RC draws each block uniformly: 1/9 of its blocks after an episode's first repeat the previous
+    one (within 3 standard errors); round robin never repeats; a sender stuck on one block always
+    does; the distributed and oracle channels have no such figure."""
+    import math
+
+    import torch
+
+    from cppomdp_rl.senders.base import BlockChooser
+
+    class Stuck(BlockChooser):
+        def choose(self, robot_obs, slot):
+            return torch.full((robot_obs.shape[0],), 4, dtype=torch.long, device=robot_obs.device)
+
+    cfg = EnvConfig(task="debris", channel="centralized")
+    rc = evaluate(cfg, "oracle", make_sender("random", cfg, seed=1), 600, 300, seed=3)
+    n = (rc["n_step_mean"] / cfg.K_p) * rc["episodes"]  # about the blocks sent (an upper bound)
+    assert abs(rc["block_repeat_rate"] - 1 / 9) < 3 * math.sqrt((1 / 9) * (8 / 9) / (0.6 * n))
+    assert evaluate(cfg, "oracle", make_sender("round_robin", cfg), 50, 50, seed=3)["block_repeat_rate"] == 0.0
+    assert evaluate(cfg, "oracle", Stuck(cfg), 50, 50, seed=3)["block_repeat_rate"] == 1.0
+    for channel, sender in (("distributed", "aloha"), ("oracle", "silent")):
+        other = EnvConfig(task="debris", channel=channel)
+        assert "block_repeat_rate" not in evaluate(other, "oracle", make_sender(sender, other), 8, 8, seed=3)

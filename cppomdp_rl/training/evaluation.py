@@ -31,6 +31,32 @@ def summarize(n_step: np.ndarray, success: np.ndarray, tx: np.ndarray, coll: np.
     return out
 
 
+class RepeatCounter:
+    """On the centralized channel: of the blocks sent after an episode's first, the share that is the
+    block the same grid sent at its previous communication slot (what a sender does when a
+    link loses packets: send the block again, or move on). Read from the sender's actions, so the
+    env's counters, and the fused step, stay as they are."""
+
+    def __init__(self, num_envs: int, device):
+        self.last = torch.full((num_envs,), -1, dtype=torch.long, device=device)
+        self.repeats = torch.zeros((), dtype=torch.long, device=device)
+        self.sent = torch.zeros((), dtype=torch.long, device=device)
+
+    def observe(self, td, live: torch.Tensor) -> None:
+        sent = td.get(("sensors", "comm_slot"))[:, 0, 0] & live
+        block = td.get(("sensors", "action"))[:, 0]
+        after_first = sent & (self.last >= 0)  # the episode's first block repeats nothing
+        self.repeats += (after_first & (block == self.last)).sum()
+        self.sent += after_first.sum()
+        self.last = torch.where(sent, block, self.last)
+
+    def episode_ended(self, done: torch.Tensor) -> None:
+        self.last = torch.where(done, torch.full_like(self.last, -1), self.last)
+
+    def rate(self) -> float:
+        return float(self.repeats) / max(int(self.sent), 1)
+
+
 @torch.no_grad()
 def evaluate(
     env_cfg: EnvConfig,
@@ -58,12 +84,17 @@ def evaluate(
     played = torch.zeros(num_envs, dtype=torch.long, device=env.device)
     link = ("deliveries", "lost", "delayed") if env.link is not None else ()  # the link's counters
     rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions", *link)}
+    repeats = RepeatCounter(num_envs, env.device) if env_cfg.channel == "centralized" else None
     td = env.reset()
     with set_exploration_type(ExplorationType.DETERMINISTIC):
         while bool((played < quota).any()):
             policy(td)
+            if repeats is not None:
+                repeats.observe(td, played < quota)
             nxt = env.step(td).get("next")
             done = nxt.get("done").squeeze(-1) & (played < quota)
+            if repeats is not None:
+                repeats.episode_ended(done)
             if done.any():
                 ep = nxt.get("episode")[done]
                 for k in rows:
@@ -79,6 +110,8 @@ def evaluate(
     if link:  # deliveries the channel made, and of them lost on the link and delivered late
         out.update({f"link_{k}": int(arr[k].sum()) for k in link})
         out["link_loss_rate"] = out["link_lost"] / max(out["link_deliveries"], 1)
+    if repeats is not None:
+        out["block_repeat_rate"] = repeats.rate()
     heat = env.heatmaps()
     out["heatmap_visits"] = (heat["visits"] / heat["visits"].sum().clamp(min=1)).cpu().tolist()
     out["heatmap_blocks"] = (heat["blocks"] / heat["blocks"].sum().clamp(min=1)).cpu().tolist()

@@ -97,6 +97,10 @@ def study_page(name: str, root: Path, page: Path) -> str:
         lines[-2] = lines[-2][:-len(" train min |")] + " Q gap mean | transmit preferred | train min |"
         lines[-1] += "---|---|"
     results = [json.loads(path.read_text()) for path in runs]
+    repeats = any("block_repeat_rate" in r["evaluation"] for r in results)
+    if repeats:  # the centralized sender's repeats (cppomdp_rl/training/evaluation.py), where a run has them
+        lines[-2] = lines[-2][:-len(" train min |")] + " block repeats | train min |"
+        lines[-1] += "---|"
     for r in results:
         if r["experiment"] not in refs:
             refs[r["experiment"]] = reference(name, r["experiment"])
@@ -117,7 +121,9 @@ def study_page(name: str, root: Path, page: Path) -> str:
             f"{ev['n_step_p50']:.0f} [{ev['n_step_p5']:.0f}–{ev['n_step_p95']:.0f}] | {ev['n_step_mean']:.1f} | "
             f"{ev['success_rate']:.1%} | {ev['transmissions_per_comm_slot']:.2f} | "
             f"{ev['collisions_per_comm_slot']:.3f} | {most_sent(ev)} | "
-            + (q_gap_cells(path.parent / "q_gap.json") if q_gap else "") + f"{r['train_wall_s'] / 60:.1f} |")
+            + (q_gap_cells(path.parent / "q_gap.json") if q_gap else "")
+            + (f"{ev['block_repeat_rate']:.1%} | " if "block_repeat_rate" in ev else "— | " if repeats else "")
+            + f"{r['train_wall_s'] / 60:.1f} |")
     several = {key: dirs for key, dirs in groups.items() if len(dirs) > 1}
     if several:
         lines += ["", "Settings with several seeds, pooled (IQM of N_step and success with 95 % stratified "

@@ -33,6 +33,7 @@ def test_kp_eta_smoke_study_end_to_end_then_trains_nothing(tmp_path):
     assert [f.name for f in (kept / "checkpoints").iterdir()] == ["policy.pt"]  # no replay buffers
     page = (tmp_path / "pages" / "kp_eta.md").read_text()
     assert f"| {run} | cjcc_debris |" in page and "`env.K_p=2`" in page
+    assert "| block repeats |" in page  # the centralized sender's repeats, a column where runs have them
     assert page == study_page("kp_eta", tmp_path / "results" / "kp_eta", tmp_path / "pages" / "kp_eta.md")
 
     # Kept again from its training folder by `report --keep-from` (a study still running elsewhere),

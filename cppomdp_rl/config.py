@@ -129,10 +129,9 @@ def validate(cfg: TrainConfig) -> TrainConfig:
         need(cfg.sensors.network not in ROBOT_ONLY, "sensors.network", cfg.sensors.network,
              f"not one of {ROBOT_ONLY} (robot-only architectures)")
     if cfg.study.name is not None:
-        name_ok = re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.=-]*", cfg.study.name or "")
-        need(name_ok, "study.name", cfg.study.name, "a folder name (letters, digits, _ . = -)")
-        run_ok = re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.=-]*", cfg.study.run)
-        need(run_ok, "study.run", cfg.study.run, "a folder name (letters, digits, _ . = -), set by the study")
+        need(is_folder_name(cfg.study.name), "study.name", cfg.study.name, "a folder name (letters, digits, _ . = -)")
+        need(is_folder_name(cfg.study.run), "study.run", cfg.study.run,
+             "a folder name (letters, digits, _ . = -), set by the study")
         if cfg.study.summary is not None:
             from .study import summary_function
 
@@ -161,6 +160,11 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     need(cfg.precision in PRECISIONS, "precision", cfg.precision, f"one of {PRECISIONS}")
     need(cfg.env_backend in BACKENDS, "env_backend", cfg.env_backend, f"one of {BACKENDS}")
     return cfg
+
+
+def is_folder_name(value) -> bool:
+    """A study's, run's or row's folder name: letters, digits, _ . = -, not starting with a dot or dash."""
+    return isinstance(value, str) and re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.=-]*", value) is not None
 
 
 def check_device(device: str, key: str = "device") -> None:

@@ -28,7 +28,7 @@ from hydra.core.config_store import ConfigStore
 from .cli import run_cli
 
 from .envs import EnvConfig
-from .evaluation_study import EvaluationStudyConfig, row_path
+from .evaluation_study import EvaluationStudyConfig, done, row_path, write_row
 from .planners import PLANNERS, RandomRobot
 
 ROBOTS = ("random", *PLANNERS)
@@ -82,7 +82,6 @@ def load_run(run_dir: Path, device: str = "cpu"):
 
 
 def run(ec: EvaluateConfig) -> dict:
-    from .evaluation_study import write_row
     from .senders import make_sender
     from .training.evaluation import evaluate
 
@@ -139,8 +138,6 @@ def study_row(ec: EvaluateConfig, env_cfg: EnvConfig, robot: str):
     A study's label keys are checked here, before the (long) evaluation starts."""
     if ec.study.name is None:
         return None
-    from .evaluation_study import done
-
     if ec.study.kind != "evaluation":
         raise ValueError(f"study.kind={ec.study.kind!r} is invalid: `python -m cppomdp_rl.evaluate` runs "
                          "evaluation studies ('evaluation'); training studies run with `python -m cppomdp_rl`")

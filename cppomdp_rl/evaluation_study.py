@@ -19,11 +19,12 @@ from __future__ import annotations
 
 import json
 import os
-import re
 import sys
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Optional
+
+from .study import Callback, add_provenance, differences
 
 NOT_COMPARED = ("threads", "out", "study")  # keys that change nothing a row computes
 COLUMNS = (("median N_step", "n_step_p50", "{:.0f}"), ("mean", "n_step_mean", "{:.1f}"), ("p95", "n_step_p95", "{:.0f}"),
@@ -43,7 +44,9 @@ class EvaluationStudyConfig:
 
 
 def _folder_name(value: str, key: str) -> str:
-    if not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.=-]*", value or ""):
+    from .config import is_folder_name
+
+    if not is_folder_name(value):
         raise ValueError(f"{key}={value!r} is invalid: must be a folder name (letters, digits, _ . = -)")
     return value
 
@@ -67,11 +70,9 @@ def done(path: Path, ec) -> Optional[dict]:
     if not path.is_file():
         return None
     recorded = json.loads(path.read_text())
-    want = compared(ec)
-    for key, value in sorted(recorded["config"].items()):
-        if key in want and want[key] != value:
-            raise ValueError(f"study {ec.study.name!r}: {path} holds a row with {key}={value!r} (the study: "
-                             f"{want[key]!r}); move it aside to evaluate the row again")
+    for key, (value, want) in differences(recorded["config"], compared(ec)).items():
+        raise ValueError(f"study {ec.study.name!r}: {path} holds a row with {key}={value!r} (the study: "
+                         f"{want!r}); move it aside to evaluate the row again")
     return recorded["figures"]
 
 
@@ -129,12 +130,6 @@ def rows_on_disk(out: Path) -> set[str]:
     return {p.stem for p in (out / "rows").glob("*.json")}
 
 
-try:  # Hydra's callback API (hydra-core >= 1.1)
-    from hydra.experimental.callback import Callback
-except ImportError:  # pragma: no cover
-    Callback = object
-
-
 class EvaluationStudyCallback(Callback):
     """Around an evaluation study's multirun (every launcher): note the rows there, then write the
     table and page, and a PROVENANCE entry for the rows the sweep added."""
@@ -143,8 +138,6 @@ class EvaluationStudyCallback(Callback):
         self.before = rows_on_disk(Path(config.study.results_dir) / config.study.name)
 
     def on_multirun_end(self, config, **kwargs) -> None:
-        from .study import add_provenance
-
         s = config.study
         out = Path(s.results_dir) / s.name
         write_table(s.name, out, Path(s.page) / f"{s.name}.md" if s.page else None)

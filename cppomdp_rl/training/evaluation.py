@@ -51,7 +51,7 @@ class RepeatCounter:
         self.last = torch.where(sent, block, self.last)
 
     def episode_ended(self, done: torch.Tensor) -> None:
-        self.last = torch.where(done, torch.full_like(self.last, -1), self.last)
+        self.last = self.last.masked_fill(done, -1)
 
     def rate(self) -> float:
         return float(self.repeats) / max(int(self.sent), 1)

@@ -96,7 +96,8 @@ def plot(rows: list[dict], swept: list[str], path: Path) -> None:
               "transmissions / comm slot"), ("collisions_per_comm_slot", "collisions / comm slot")]
     ncol = 3 if max(map(len, lines), default=0) < 45 else 1
     legend_rows = -(-len(lines) // ncol)
-    height = 3.8 + 0.2 * legend_rows  # the legend, below the panels, gets room of its own
+    row_in = 0.16  # inches per legend row at fontsize 7
+    height = 3.8 + row_in * legend_rows  # the legend, below the panels, gets room of its own
     fig, axes = plt.subplots(1, 3, figsize=(13, height))
     for label, by_x in lines.items():
         xs = sorted(by_x)
@@ -114,7 +115,7 @@ def plot(rows: list[dict], swept: list[str], path: Path) -> None:
         ax.grid(alpha=0.3)
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=7, frameon=False)
-    fig.tight_layout(rect=(0, (0.2 * legend_rows + 0.15) / height, 1, 1))
+    fig.tight_layout(rect=(0, (row_in * legend_rows + 0.15) / height, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

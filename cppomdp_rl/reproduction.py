@@ -49,7 +49,7 @@ def summarize(out: Path) -> None:
     settings = kept_settings(out)
     if not settings:
         raise ValueError(f"{out}: no finished <strategy>_<task>_s<seed> run to summarize")
-    rows, by_seed, visits, blocks, curves = [], {}, {}, {}, {}
+    rows, by_seed, visits, blocks, curves, horizon = [], {}, {}, {}, {}, {}
     for task, strategy, seed in settings:
         run_dir = out / f"{strategy}_{task}_s{seed}"
         r = json.loads((run_dir / "results.json").read_text())
@@ -68,7 +68,10 @@ def summarize(out: Path) -> None:
         if (run_dir / "training_curves.npz").is_file():
             with np.load(run_dir / "training_curves.npz") as z:
                 curves.setdefault(task, {}).setdefault(name, []).append({tag: z[tag] for tag in z.files})
-        K = r["config"]["env"]["K"]
+        K = horizon.setdefault((task, strategy), r["config"]["env"]["K"])  # success: N_step < K
+        if r["config"]["env"]["K"] != K:
+            raise ValueError(f"{run_dir}: env.K={r['config']['env']['K']} but another seed of {strategy}_{task} "
+                             f"has env.K={K}; seeds pooled in one row must share K")
         if strategy == "oc" and seed == 0 and "oracle_planner" in r:
             rows.append({"task": task, "strategy": "oracle planner", "seed": seed,
                          **{c: r["oracle_planner"][c] for c in COLS}, "paper_median": "",
@@ -92,7 +95,7 @@ def summarize(out: Path) -> None:
         better = {b: seed_stats.fmt(seed_stats.prob_improvement(samples, by_seed[(task, b)]), percent=True)
                   if strategy in ("cjcc", "djcc") and (task, b) in by_seed else "" for b in ("cc", "rc")}
         lines.append(f"| {task} | {strategy.upper()} | {len(samples)} | {seed_stats.fmt(seed_stats.iqm_ci(samples))} | "
-                     f"{seed_stats.fmt(seed_stats.success_ci(samples, K), percent=True)} | {better['cc']} | "
+                     f"{seed_stats.fmt(seed_stats.success_ci(samples, horizon[(task, strategy)]), percent=True)} | {better['cc']} | "
                      f"{better['rc']} |")
     (out / "summary.md").write_text("\n".join(lines) + "\n")
     write_figures(by_seed, visits, blocks, curves, out)

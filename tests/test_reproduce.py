@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 from _pipeline import cli, compose_cfg, tree_digest
 
 from cppomdp_rl.reproduction import summarize
@@ -37,6 +38,18 @@ def test_summary_pools_the_kept_runs(tmp_path):
     point, lo, hi = (float(v) for v in row.split("|")[4].replace("[", "").replace("]", "").replace(",", "").split())
     assert point == round(iqm, 1) and lo <= iqm <= hi and hi - lo < 3
 
+
+def test_seeds_pooled_in_one_row_must_share_the_horizon(tmp_path):
+    for seed, K in ((0, 100), (1, 50)):
+        d = tmp_path / f"cjcc_muling_s{seed}"
+        d.mkdir()
+        np.save(d / "n_step_test.npy", np.full(10, 30, dtype=np.int16))
+        ev = {c: 30.0 for c in ("n_step_mean", "n_step_p5", "n_step_p25", "n_step_p50", "n_step_p75", "n_step_p95")}
+        (d / "results.json").write_text(json.dumps({
+            "evaluation": {**ev, "success_rate": 1.0}, "phases": [{"episodes": 1}], "train_wall_s": 1.0,
+            "config": {"env": {"K": K}}}))
+    with pytest.raises(ValueError, match=r"cjcc_muling_s1: env.K=50 .* env.K=100"):
+        summarize(tmp_path)
 
 def test_oracle_planner_row_is_measured_on_n_test_at_seed_0_only():
     first = compose_cfg("+study=reproduce", "+study/reproduce=oc_debris", "seed=0")

@@ -135,8 +135,8 @@ def test_committed_study_page_is_what_report_generates(study):
         else:  # the sweep's job that has this run's folder
             swept = "+experiment" in sweep_params(study)  # or a variant file names the experiment
             over = [*([f"+experiment={recorded['experiment']}"] if swept else []), *sweep_overrides(study, recorded)]
-            jobs = [study_cfg(f"+study={study}", *over, *([f"+study/{group}={v}"] if v else []))
-                    for v in (sorted(variants) or [None])]
+            jobs = [study_cfg(f"+study={study}", *over, *options, *([f"+study/{group}={v}"] if v else []))
+                    for v in (sorted(variants) or [None]) for options in group_options(study)]
             named = [c for c in jobs if c.study.run == name]
             assert len(named) == 1, f"{study}/{name}: no job of the sweep, or several, would write this run"
             cfg = named[0]
@@ -148,8 +148,16 @@ def sweep_overrides(study: str, recorded: dict) -> list[str]:
     from cppomdp_rl.report import flatten
 
     flat = flatten(recorded)
-    return [f"{k}={flat[k]}" for k in sweep_params(study) if not k.startswith("+") and k != "seed"] + \
-        [f"seed={recorded['seed']}"]
+    return [f"{k}={flat[k]}" for k in sweep_params(study) if not k.startswith("+") and k != "seed"
+            and not (REPO / "conf" / k).is_dir()] + [f"seed={recorded['seed']}"]
+
+
+def group_options(study: str) -> list[list[str]]:
+    """Every combination of the config groups a study sweeps (the link study's `link`), as overrides."""
+    import itertools
+
+    groups = {k: str(v).split(",") for k, v in sweep_params(study).items() if (REPO / "conf" / k).is_dir()}
+    return [[f"{k}={v}" for k, v in zip(groups, combo)] for combo in itertools.product(*groups.values())]
 
 
 def first_job(study: str) -> list[str]:

@@ -8,6 +8,7 @@ defaults:
 study:
   name: link
   run: ${experiment}_${env.link.model}_p${env.link.p}_d${env.link.delay}_s${seed}
+  summary: cppomdp_rl.link_study:summarize
 threads: 1
 progress: false
 hydra:

@@ -142,6 +142,8 @@ def study_summary(name: str) -> Optional[str]:
 def add_provenance(out: Path, kept: list[str], command: Optional[str] = None, what: str = "runs kept") -> None:
     """One entry in <out>/PROVENANCE.md per call that kept runs (or added an evaluation study's rows):
     a later call may only add runs."""
+    from .training.run import cpu_name
+
     root = Path(__file__).resolve().parent.parent
     git = lambda *a: subprocess.run(["git", *a], capture_output=True, text=True, cwd=root).stdout.strip()  # noqa: E731
     dirty = git("status", "--porcelain", "--untracked-files=no", "--", "cppomdp_rl", "conf", "pyproject.toml")
@@ -152,7 +154,7 @@ def add_provenance(out: Path, kept: list[str], command: Optional[str] = None, wh
                 f"command: `{command or 'python -m cppomdp_rl ' + ' '.join(sys.argv[1:])}`\n\n"
                 f"commit: {git('rev-parse', 'HEAD') or 'unknown'}"
                 f"{' (with uncommitted changes to the code or configs)' if dirty else ''}\n\n"
-                f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs\n\n"
+                f"machine: {platform.platform()}, {cpu_name()}, {os.cpu_count()} CPUs\n\n"
                 f"{what} by this call: {', '.join(kept)}\n\n")
 
 

@@ -34,6 +34,7 @@ def check_run(run_dir, experiment: str) -> dict:
     assert (r["experiment"], r["scenario"], r["strategy"], r["seed"]) == (experiment, scenario, strategy, 0)
     assert r["config"]["env"]["task"] == scenario and r["config"]["env"]["channel"] == CHANNEL[strategy]
     assert r["config"]["budget"]["name"] == "smoke"
+    assert r["machine"]["cpu"] and r["machine"]["torch"] == torch.__version__  # runs differ across CPUs
     for group in ("robot", "sensors"):  # conf/learner/tuned/smoke.yaml (budget=smoke), not learner/dqn.yaml's
         assert (r["config"][group]["batch_size"], r["config"][group]["warmup"]) == (32, 64), group
     assert r["config"]["strategy"]["learn_sensors"] == (strategy in JCC)

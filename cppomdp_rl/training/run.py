@@ -23,6 +23,18 @@ CONFIG_FILE = "config.yaml"
 RESUME_OVERRIDES = ("threads", "progress")  # cannot change what a run computes: a resume may set them
 
 
+def cpu_name() -> str:
+    """The processor's model name (Linux: /proc/cpuinfo), else what `platform` knows. Recorded with
+    each run: the same config trains to other figures on another CPU (docs/performance.md)."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
 def load_run_config(run_dir: Path) -> TrainConfig:
     path = Path(run_dir) / CONFIG_FILE
     if not path.is_file():
@@ -120,8 +132,8 @@ def train_and_evaluate(cfg: TrainConfig, run_dir: Path, resume: bool) -> dict:
         "experiment": cfg.experiment, "scenario": cfg.env.task, "strategy": cfg.strategy.name, "seed": cfg.seed,
         "config": OmegaConf.to_container(OmegaConf.structured(cfg)),
         "phases": trainer.records, "train_wall_s": trainer.train_wall_s, "eval_wall_s": eval_wall,
-        "machine": {"platform": platform.platform(), "torch": torch.__version__, "threads": torch.get_num_threads(),
-                    "device": cfg.device},
+        "machine": {"platform": platform.platform(), "cpu": cpu_name(), "torch": torch.__version__,
+                    "threads": torch.get_num_threads(), "device": cfg.device},
         "evaluation": {k: v for k, v in learned.items() if k != "n_step_all"},
         "oracle_planner": {k: v for k, v in planner.items() if not k.startswith("heatmap") and k != "n_step_all"},
     }

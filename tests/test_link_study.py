@@ -4,7 +4,10 @@ and the sender table reads the runs' own counters."""
 
 import json
 
-from cppomdp_rl.link_study import summarize
+import numpy as np
+import pytest
+
+from cppomdp_rl.link_study import read_runs, settings, summarize
 
 LINKS = {
     "ideal": {"model": "ideal"},
@@ -14,9 +17,11 @@ LINKS = {
 }
 
 
-def write_run(root, experiment, link, delay, median, **ev):
-    d = root / f"{experiment}_{link}_d{delay}"
+def write_run(root, experiment, link, delay, median, seed=0, n_step=None, **ev):
+    d = root / f"{experiment}_{link}_d{delay}_s{seed}"
     d.mkdir()
+    if n_step is not None:
+        np.save(d / "n_step_test.npy", np.asarray(n_step, dtype=np.int16))
     blocks = [0.0] * 9
     blocks[1 + median % 8] = 3.0
     blocks[0] += 1.0
@@ -24,7 +29,7 @@ def write_run(root, experiment, link, delay, median, **ev):
                   "n_step_p75": median + 5, "n_step_p95": median + 20, "success_rate": 0.9,
                   "heatmap_blocks": blocks, **ev}
     (d / "results.json").write_text(json.dumps({
-        "experiment": experiment, "evaluation": evaluation,
+        "experiment": experiment, "seed": seed, "evaluation": evaluation,
         "config": {"env": {"link": {**LINKS[link], "delay": delay}}}}))
 
 
@@ -50,4 +55,29 @@ def test_summary_places_each_run_and_reads_the_sender_counters(tmp_path):
     sender = md.split("## What the learned CJCC sender does")[1]
     i = list(medians).index(("cjcc_debris", "ge", 2))
     ge_row = next(line for line in sender.splitlines() if "| 2 | GE bursty" in line)
-    assert ge_row.split(" | ")[3:6] == [f"{0.001 * i:.3f}", f"{0.01 * i:.1%}", f"{1 + (20 + i) % 8}: 75%"]
+    assert ge_row.split(" | ")[4:7] == [f"{0.001 * i:.3f}", f"{0.01 * i:.1%}", f"{1 + (20 + i) % 8}: 75%"]
+
+
+def test_seeds_of_one_setting_are_pooled_over_their_test_episodes(tmp_path):
+    rng = np.random.default_rng(0)
+    episodes = {seed: rng.integers(20, 101, 500) for seed in (0, 1)}
+    for seed, n in episodes.items():
+        write_run(tmp_path, "cjcc_debris", "erasure", 0, int(np.median(n)), seed=seed, n_step=n,
+                  block_repeat_rate=0.2 + 0.4 * seed)
+    write_run(tmp_path, "cc_debris", "erasure", 0, 50, seed=0)  # one seed: its own figures
+    at = settings(read_runs(tmp_path))
+    both = np.concatenate(list(episodes.values()))
+    cjcc = at[("debris", "cjcc", 0, "erasure p=0.2")]
+    assert cjcc["seeds"] == 2 and cjcc["n_step_p50"] == np.percentile(both, 50)
+    assert cjcc["n_step_p50"] != np.median(episodes[0]) and cjcc["block_repeat_rate"] == pytest.approx(0.4)
+    assert at[("debris", "cc", 0, "erasure p=0.2")]["n_step_p50"] == 50
+    summarize(tmp_path)
+    md = (tmp_path / "summary.md").read_text()
+    row = next(line for line in md.splitlines() if line.startswith("| CJCC |"))
+    cell = row.split(" | ")[1].removesuffix(" |")
+    assert cell.endswith("(2 seeds)") and cell.startswith(f"{np.percentile(both, 50):.0f} [")
+    assert sum(line.startswith("| debris | 0 | erasure p=0.2 |") for line in md.splitlines()) == 2  # a row per seed
+
+    (tmp_path / "cjcc_debris_erasure_d0_s1" / "n_step_test.npy").unlink()
+    with pytest.raises(ValueError, match="n_step_test.npy"):
+        summarize(tmp_path)

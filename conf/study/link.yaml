@@ -3,6 +3,9 @@
 # ideal link, erasure p = 0.2 and 0.5, a bursty Gilbert-Elliott link with the mean loss of p = 0.2,
 # each with delay 0 and 2 slots (48 runs, laptop budget, seed 0):
 #   python -m cppomdp_rl -m +study=link hydra/launcher=local_parallel
+# and a second seed of the debris half (muling fails on every link at this budget), kept beside it
+# and pooled by the summary (cppomdp_rl/link_study.py):
+#   python -m cppomdp_rl -m +study=link '+experiment=cjcc_debris,cc_debris,rc_debris' seed=1
 defaults:
   - override /budget: laptop
 study:

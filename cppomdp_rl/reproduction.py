@@ -68,10 +68,10 @@ def summarize(out: Path) -> None:
         if (run_dir / "training_curves.npz").is_file():
             with np.load(run_dir / "training_curves.npz") as z:
                 curves.setdefault(task, {}).setdefault(name, []).append({tag: z[tag] for tag in z.files})
-        K = horizon.setdefault((task, strategy), r["config"]["env"]["K"])  # success: N_step < K
-        if r["config"]["env"]["K"] != K:
-            raise ValueError(f"{run_dir}: env.K={r['config']['env']['K']} but another seed of {strategy}_{task} "
-                             f"has env.K={K}; seeds pooled in one row must share K")
+        K = r["config"]["env"]["K"]  # success: N_step < K, per setting
+        if horizon.setdefault((task, strategy), K) != K:
+            raise ValueError(f"{run_dir}: env.K={K} but another seed of {strategy}_{task} has "
+                             f"env.K={horizon[(task, strategy)]}; seeds pooled in one row must share K")
         if strategy == "oc" and seed == 0 and "oracle_planner" in r:
             rows.append({"task": task, "strategy": "oracle planner", "seed": seed,
                          **{c: r["oracle_planner"][c] for c in COLS}, "paper_median": "",

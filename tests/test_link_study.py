@@ -29,7 +29,8 @@ def write_run(root, experiment, link, delay, median, seed=0, n_step=None, **ev):
                   "n_step_p75": median + 5, "n_step_p95": median + 20, "success_rate": 0.9,
                   "heatmap_blocks": blocks, **ev}
     (d / "results.json").write_text(json.dumps({
-        "experiment": experiment, "seed": seed, "evaluation": evaluation,
+        "experiment": experiment, "strategy": experiment.split("_")[0], "scenario": experiment.split("_")[1],
+        "seed": seed, "evaluation": evaluation,
         "config": {"env": {"link": {**LINKS[link], "delay": delay}}}}))
 
 

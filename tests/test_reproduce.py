@@ -51,6 +51,7 @@ def test_seeds_pooled_in_one_row_must_share_the_horizon(tmp_path):
     with pytest.raises(ValueError, match=r"cjcc_muling_s1: env.K=50 .* env.K=100"):
         summarize(tmp_path)
 
+
 def test_oracle_planner_row_is_measured_on_n_test_at_seed_0_only():
     first = compose_cfg("+study=reproduce", "+study/reproduce=oc_debris", "seed=0")
     later = compose_cfg("+study=reproduce", "+study/reproduce=oc_debris", "seed=2")

@@ -2,15 +2,16 @@
 # `make reproduce`: the ten settings in about an hour on a 2-core CPU, on Table II's training path:
 # budget=paper's collector shape (256 grids x 16 slots per batch) at replay ratio 4
 # (conf/learner/tuned/hour.yaml), one round (robot with the predetermined sender, sensors, the final
-# robot phase) of 2 500 / 1 250 episodes, N_test = 10 000, the retreat penalty as in budget=laptop.
+# robot phase) of 3 500 / 1 750 episodes, N_test = 10 000, the retreat penalty as in budget=laptop. At 2 500 / 1 250 episodes the study's 18
+# runs took 39 min on two cores (docs/findings.md); 3 500 / 1 750 fills the hour.
 defaults:
   - /learner/tuned@robot: hour     # the learner settings this budget needs (conf/learner/tuned/)
   - /learner/tuned@sensors: hour
   - _self_
 budget:
   name: hour
-  robot_episodes: 2500
-  sensor_episodes: 1250
+  robot_episodes: 3500
+  sensor_episodes: 1750
   n_rounds: 1
   n_test: 10000
   planner_n_test: 1000  # the planner's row, per run; the study's OC runs of seed 0: 10 000

@@ -1,13 +1,14 @@
-"""The headline table: per setting, the paper's median, this repo's learned robot at the laptop
-budget and at Table II's budget, and the belief planner with the same information.
+"""The headline table: per setting, the paper's median, this repo's learned robot at each committed
+reproduction's budget, and the belief planner with the same information.
 
     python experiments/headline.py [--check]
 
-Reads only committed files: experiments/results/reproduce/*/ (budget=laptop, `make reproduce`),
-experiments/results/paper_budget/*/ (budget=paper) and experiments/results/belief_planner/
-results.json. Writes docs/results/headline.md and the same table into README.md between the
-`<!-- headline:start -->` and `<!-- headline:end -->` markers. With --check it writes nothing and
-exits 1 if either file differs from what it would write.
+Reads only committed files: experiments/results/reproduce_hour/*/ (budget=hour, `make reproduce`),
+experiments/results/reproduce/*/ (budget=laptop), experiments/results/paper_budget/*/
+(budget=paper) and experiments/results/belief_planner/results.json. Writes docs/results/headline.md
+(every column) and into README.md, between the `<!-- headline:start -->` and
+`<!-- headline:end -->` markers, the same table without the laptop column. With --check it writes
+nothing and exits 1 if either file differs from what it would write.
 """
 
 from __future__ import annotations
@@ -29,6 +30,11 @@ STRATEGIES = ("oc", "cjcc", "djcc", "cc", "rc")
 # CJCC: beside the learned laptop-budget senders; DJCC: its round-1 sender (ALOHA).
 BELIEF_INFO = {"oc": "OC", "cc": "CC", "rc": "RC", "djcc": "DJCC round 1 (ALOHA)", "cjcc": "CJCC sender"}
 START, END = "<!-- headline:start -->", "<!-- headline:end -->"
+# (column, the study whose kept runs fill it, the command that trains them)
+BUDGETS = (("hour budget", "reproduce_hour", "`make reproduce`"),
+           ("laptop budget", "reproduce", "`python -m cppomdp_rl -m +study=reproduce`"),
+           ("Table II budget", "paper_budget", "`python -m cppomdp_rl -m +study=paper_budget`"))
+README_LEAVES_OUT = ("laptop budget",)  # README's table: within its size; docs/results/headline.md has all
 
 
 def learned(runs: Path, setting: str) -> str:
@@ -62,21 +68,25 @@ def belief(rows: list[dict], task: str, strategy: str) -> str:
     return cell + (" (ALOHA)" if strategy == "djcc" else "")
 
 
-def table() -> str:
+def table(leave_out: tuple[str, ...] = ()) -> str:
     bp = json.loads((RESULTS / "belief_planner" / "results.json").read_text())["rows"]
+    budgets = [b for b in BUDGETS if b[0] not in leave_out]
     lines = [
         "N_step on the greedy test episodes: median [5th–95th percentile], success (episodes finished "
-        "before K = 100), seeds pooled. Laptop: `make reproduce`; Table II: "
-        "`python -m cppomdp_rl -m +study=paper_budget`; belief planner: `python -m cppomdp_rl.evaluate -m +study=belief_planner`.",
+        "before K = 100), seeds pooled. "
+        + "; ".join(f"{col}: {cmd}" for col, _, cmd in budgets)
+        + "; belief planner: `python -m cppomdp_rl.evaluate -m +study=belief_planner`.",
         "",
-        "| task | setting | paper median | laptop budget | Table II budget | belief planner, same information |",
-        "|---|---|---|---|---|---|",
+        "| task | setting | paper median | " + " | ".join(col for col, _, _ in budgets)
+        + " | belief planner, same information |",
+        "|---|---|---|" + "---|" * len(budgets) + "---|",
     ]
     for task in TASKS:
         for s in STRATEGIES:
             setting = f"{s}_{task}"
-            lines.append(f"| {task} | {s.upper()} | {PAPER_MEDIAN[(task, s)]} | {learned(RESULTS / 'reproduce', setting)} | "
-                         f"{learned(RESULTS / 'paper_budget', setting)} | {belief(bp, task, s)} |")
+            cells = [learned(RESULTS / study, setting) for _, study, _ in budgets]
+            lines.append(f"| {task} | {s.upper()} | {PAPER_MEDIAN[(task, s)]} | " + " | ".join(cells)
+                         + f" | {belief(bp, task, s)} |")
     return "\n".join(lines) + "\n"
 
 
@@ -92,10 +102,10 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--check", action="store_true", help="exit 1 if the committed files are stale; write nothing")
     a = ap.parse_args(argv)
-    body = table()
     page = ROOT / "docs" / "results" / "headline.md"
     readme = ROOT / "README.md"
-    want = {page: "# Headline results\n\n" + body, readme: spliced(readme.read_text(), body)}
+    want = {page: "# Headline results\n\n" + table(),
+            readme: spliced(readme.read_text(), table(leave_out=README_LEAVES_OUT))}
     stale = [p for p, text in want.items() if not p.is_file() or p.read_text() != text]
     if a.check:
         for p in stale:

@@ -14,6 +14,7 @@ RESULTS = Path(__file__).resolve().parents[1] / "experiments" / "results"
 
 
 @pytest.mark.parametrize("setting", ["reproduce/oc_debris_s0", "reproduce/cjcc_debris_s0", "reproduce/djcc_debris_s0",
+                                     "reproduce_hour/cjcc_debris_s1",
                                      "longer_budget/cjcc_muling_s0_6k_targets_left",
                                      "djcc_exploration/aloha_explore_eps0.2-0.01_s2"])
 def test_committed_policy_reproduces_its_figures_on_new_test_grids(setting):

@@ -36,3 +36,11 @@ def test_splice_needs_both_markers():
         f"a\n{headline.START}\nnew\n{headline.END}\nb"
     with pytest.raises(ValueError, match="headline:start"):
         headline.spliced("no markers", "x")
+
+
+def test_readme_table_is_the_page_table_without_the_columns_it_leaves_out():
+    full, short = headline.table(), headline.table(leave_out=headline.README_LEAVES_OUT)
+    assert all(col in full.splitlines()[2] for col, _, _ in headline.BUDGETS)
+    assert not any(col in short.splitlines()[2] for col in headline.README_LEAVES_OUT)
+    for long_row, short_row in zip(full.splitlines()[2:], short.splitlines()[2:], strict=True):
+        assert long_row.count("|") == short_row.count("|") + len(headline.README_LEAVES_OUT)

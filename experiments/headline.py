@@ -74,7 +74,7 @@ def table(leave_out: tuple[str, ...] = ()) -> str:
     lines = [
         "N_step on the greedy test episodes: median [5th–95th percentile], success (episodes finished "
         "before K = 100), seeds pooled. "
-        + "; ".join(f"{col}: {cmd}" for col, _, cmd in budgets)
+        + "; ".join(f"{col[0].upper()}{col[1:]}: {cmd}" for col, _, cmd in budgets)
         + "; belief planner: `python -m cppomdp_rl.evaluate -m +study=belief_planner`.",
         "",
         "| task | setting | paper median | " + " | ".join(col for col, _, _ in budgets)

@@ -1,5 +1,5 @@
 # @package _global_
-# `make reproduce`: all ten settings on a 2-core CPU (docs/findings.md). One round
+# +study=reproduce: all ten settings on a 2-core CPU, the laptop shape (docs/findings.md). One round
 # (robot with the predetermined sender, then sensors, then the final robot phase), N_test = 10 000,
 # with env.retreat_penalty (measured on OC muling at 1 500 episodes, docs/findings.md): without it
 # the robot learns to step toward a goal and back.

@@ -5,7 +5,7 @@ every --ceiling-every loop batches) so that both are timed on the same machine s
 
     python -m cppomdp_rl.bench.training --out bench_results/training.json
 
-The learners default to budget=laptop's (`make reproduce`): width 32, 8 gradient steps per batch
+The learners default to budget=laptop's (`+study=reproduce`): width 32, 8 gradient steps per batch
 for the robot and 16 for the sensors; --width / --robot-upb / --sensor-upb change them.
 --sensor-num-envs / --sensor-frames-per-env mirror budget.sensor_num_envs / sensor_frames_per_env.
 """

@@ -66,6 +66,8 @@ class StudyConfig:
     run: str = ""  # the run's folder within the study, set by the study or its variant file
     runs_dir: str = "experiments/runs"  # runs train in <runs_dir>/<name>/<run> (checkpoints, logs)
     results_dir: str = "experiments/results"  # finished runs are kept in <results_dir>/<name>/<run>
+    # stopped runs packed without replay buffers (training/carry.py) wait in <stopped_dir>/<name>/<run>
+    stopped_dir: str = "experiments/stopped"
     page: Optional[str] = "docs/results"  # the study's generated page, <page>/<name>.md; null: none
     # 'module:function' called with the study's results folder after its page (reproduce: the paper's table)
     summary: Optional[str] = None

@@ -4,6 +4,7 @@
     python -m cppomdp_rl.report multirun/djcc_muling/<time>
     python -m cppomdp_rl.report --study kp_eta     # a study's kept runs and docs/results/kp_eta.md
     python -m cppomdp_rl.report --study kp_eta --keep-from experiments/runs   # keep its finished runs first
+    python -m cppomdp_rl.report --study paper_budget --pack-from ~/runs  # carry its stopped runs (carry.py)
 
 Every `results.json` below the directory is one row; the swept keys are the config keys whose
 values differ between rows. Writes <dir>/report.csv and <dir>/report.png, and <dir>/report.md:
@@ -175,24 +176,34 @@ def main(argv=None) -> int:
     ap.add_argument("--keep-from", type=Path, metavar="RUNS_DIR",
                     help="with --study: first keep the study's finished runs from RUNS_DIR/<study>/ (a study "
                          "still running, or trained in another checkout), with a PROVENANCE.md entry")
+    ap.add_argument("--pack-from", type=Path, metavar="RUNS_DIR",
+                    help="with --study: pack the study's stopped runs in RUNS_DIR/<study>/ without their replay "
+                         "buffers into experiments/stopped/<study>/, where the study continues them (on any machine)")
     a = ap.parse_args(argv)
     if (a.root is None) == (a.study is None):
         ap.error("give a directory or --study NAME")
-    if a.keep_from is not None and (a.study is None or not (a.keep_from / a.study).is_dir()):
-        ap.error(f"--keep-from {a.keep_from}: needs --study NAME and a folder {a.keep_from}/<NAME>/")
+    for flag, runs in (("--keep-from", a.keep_from), ("--pack-from", a.pack_from)):
+        if runs is not None and (a.study is None or not (runs / a.study).is_dir()):
+            ap.error(f"{flag} {runs}: needs --study NAME and a folder {runs}/<NAME>/")
     try:
         if a.study:
             from .config import StudyConfig
 
             where = StudyConfig()  # the default folders a study keeps its runs and its page in
             root, page = Path(where.results_dir) / a.study, Path(where.page) / f"{a.study}.md"
-            from .study import collect, study_summary, write_outputs
+            from .study import collect, pack_stopped, study_summary, write_outputs
 
             summary = study_summary(a.study)
             if a.keep_from is not None:  # collect writes the report, the page and the summary
                 kept = collect(a.study, a.keep_from, Path(where.results_dir), Path(where.page), summary,
-                               command=f"python -m cppomdp_rl.report {' '.join(argv if argv is not None else sys.argv[1:])}")
+                               command=f"python -m cppomdp_rl.report {' '.join(argv if argv is not None else sys.argv[1:])}",
+                               stopped_root=Path(where.stopped_dir))
                 print(f"kept {len(kept)} new run(s) in {root}: {', '.join(kept) or 'none'}; wrote {page}")
+            if a.pack_from is not None:
+                for run, at in pack_stopped(a.study, a.pack_from, Path(where.stopped_dir)):
+                    print(f"packed {run} into {Path(where.stopped_dir) / a.study / run} at {at['phase']}, episode "
+                          f"{at['phase_episodes']} ({'exact' if at['exact'] else 'buffers of ' + ', '.join(at['buffers_lost']) + ' dropped'})")
+            if a.keep_from is not None or a.pack_from is not None:
                 return 0
             write_outputs(a.study, root, Path(where.page), summary)  # (reproduce's summary: the paper's table)
             print(f"wrote {root}/report.csv, {root}/report.png and {page}" + (f", and {summary}'s" if summary else ""))

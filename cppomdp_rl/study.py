@@ -34,7 +34,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any, Optional
 
-from .config import TrainConfig
+from .config import StudyConfig, TrainConfig
 from .report import flatten
 
 # Keys that do not change what a run computes or where it is kept in the comparison with a finished run.
@@ -45,6 +45,10 @@ KEPT_FILES = ("config.yaml", "results.json", "n_step_test.npy", "training_curves
 
 def kept_dir(cfg: TrainConfig) -> Path:
     return Path(cfg.study.results_dir) / cfg.study.name / cfg.study.run
+
+
+def stopped_dir(cfg: TrainConfig) -> Path:
+    return Path(cfg.study.stopped_dir) / cfg.study.name / cfg.study.run
 
 
 def differences(recorded: dict, wanted: dict) -> dict:
@@ -82,16 +86,28 @@ def plan(cfg: TrainConfig, run_dir: Path) -> tuple[str, Any]:
                     f"to train the study's run again")
             return "done", results
     if (run_dir / "checkpoints" / "last.pt").is_file():
-        from omegaconf import OmegaConf
-
-        saved = run_dir / "config.yaml"
-        wrong = disagreement(OmegaConf.to_container(OmegaConf.load(saved)), cfg) if saved.is_file() else None
-        if wrong:
-            raise ValueError(f"study {cfg.study.name!r}: {run_dir} holds a stopped run with {wrong}; move it "
-                             f"aside to train the study's run again")
+        check_stopped_config(run_dir, cfg)
         return "resume", run_dir
     set_aside_unstarted(run_dir)
+    packed = stopped_dir(cfg)
+    from .training import carry
+
+    if carry.is_stopped(packed):  # packed on another machine (`report --study NAME --pack-stopped RUNS_DIR`)
+        check_stopped_config(packed, cfg)
+        carry.unpack(packed, run_dir)
+        print(f"{run_dir}: continuing the stopped run packed in {packed}", flush=True)
+        return "resume", run_dir
     return "fresh", run_dir
+
+
+def check_stopped_config(run_dir: Path, cfg: TrainConfig) -> None:
+    from omegaconf import OmegaConf
+
+    saved = run_dir / "config.yaml"
+    wrong = disagreement(OmegaConf.to_container(OmegaConf.load(saved)), cfg) if saved.is_file() else None
+    if wrong:
+        raise ValueError(f"study {cfg.study.name!r}: {run_dir} holds a stopped run with {wrong}; move it "
+                         f"aside to train the study's run again")
 
 
 def set_aside_unstarted(run_dir: Path) -> None:
@@ -168,9 +184,11 @@ def write_outputs(name: str, out: Path, page_dir: Optional[Path], summary: Optio
 
 
 def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Path],
-            summary: Optional[str] = None, command: Optional[str] = None) -> list[str]:
+            summary: Optional[str] = None, command: Optional[str] = None,
+            stopped_root: Optional[Path] = None) -> list[str]:
     """Keeps the study's finished runs that are not kept yet, then writes its report and page and
-    calls its `summary` function. Returns the names of the runs it kept."""
+    calls its `summary` function. Returns the names of the runs it kept. A kept run's packed copy in
+    `stopped_root/<name>/` (if given) is removed: it is finished."""
     out = results_dir / name
     newly = []
     for results in sorted((runs_dir / name).glob("*/results.json")):
@@ -179,11 +197,27 @@ def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Pat
             out.mkdir(parents=True, exist_ok=True)
             keep(run, out / run.name)
             newly.append(run.name)
+        if stopped_root is not None and (stopped_root / name / run.name).is_dir():
+            shutil.rmtree(stopped_root / name / run.name)
     if out.is_dir() and any(out.glob("*/results.json")):
         write_outputs(name, out, page_dir, summary)
     if newly:
         add_provenance(out, newly, command)
     return newly
+
+
+def pack_stopped(name: str, runs_dir: Path, stopped_root: Path) -> list[tuple[str, dict]]:
+    """Packs each of the study's stopped runs in `runs_dir/<name>/` (a checkpoint, no results.json)
+    into `stopped_root/<name>/<run>/` without replay buffers (training/carry.py), so that the study
+    continues them on another machine. Returns (run, where it stood) for each."""
+    from .training import carry
+
+    packed = []
+    for last in sorted((runs_dir / name).glob("*/checkpoints/last.pt")):
+        run = last.parent.parent
+        if carry.is_stopped(run):
+            packed.append((run.name, carry.pack(run, stopped_root / name / run.name)))
+    return packed
 
 
 try:  # Hydra's callback API (hydra-core >= 1.1)
@@ -200,9 +234,9 @@ class StudyCallback(Callback):
         if s.name is None:
             return
         newly = collect(s.name, Path(s.runs_dir), Path(s.results_dir), Path(s.page) if s.page else None,
-                        s.get("summary"))
+                        s.get("summary"), stopped_root=Path(s.get("stopped_dir", StudyConfig.stopped_dir)))
         print(f"study {s.name}: kept {len(newly)} new run(s) in {Path(s.results_dir) / s.name}"
               + (f"; page {Path(s.page) / (s.name + '.md')}" if s.page else ""))
 
 
-__all__ = ["plan", "keep", "collect", "write_outputs", "summary_function", "study_summary", "add_provenance", "differences", "disagreement", "set_aside_unstarted", "StudyCallback"]
+__all__ = ["plan", "keep", "collect", "pack_stopped", "stopped_dir", "write_outputs", "summary_function", "study_summary", "add_provenance", "differences", "disagreement", "set_aside_unstarted", "StudyCallback"]

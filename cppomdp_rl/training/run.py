@@ -114,7 +114,10 @@ def train_and_evaluate(cfg: TrainConfig, run_dir: Path, resume: bool) -> dict:
     if state is not None:
         trainer.load(state, last)  # checks that it is this run's checkpoint, before anything is written
         print(f"resuming {run_dir} at phase {trainer.phase_index + 1}/{len(trainer.phases)}, "
-              f"episode {trainer.phase_episodes}")
+              f"episode {trainer.phase_episodes}"
+              + ("" if not trainer.carried or trainer.carried[-1]["exact"] else
+                 f"; carried without the replay buffers of {', '.join(trainer.carried[-1]['buffers_lost'])}, "
+                 "which start empty (not the uninterrupted run's trajectory)"))
     trainer.run()
     save_policies(trainer, run_dir / "checkpoints" / "policy.pt")
 
@@ -137,6 +140,8 @@ def train_and_evaluate(cfg: TrainConfig, run_dir: Path, resume: bool) -> dict:
         "evaluation": {k: v for k, v in learned.items() if k != "n_step_all"},
         "oracle_planner": {k: v for k, v in planner.items() if not k.startswith("heatmap") and k != "n_step_all"},
     }
+    if trainer.carried:  # packed without its buffers to go on elsewhere (carry.py): where, and whether exactly
+        result["carried"] = trainer.carried
     n_step = np.asarray(learned["n_step_all"], dtype=np.int16)
     checkpoint.write_atomic(run_dir / "n_step_test.npy", lambda f: np.save(f, n_step))
     write_outputs(cfg, trainer, learned, planner, run_dir)

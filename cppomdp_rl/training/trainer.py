@@ -34,7 +34,8 @@ FORMAT = 2  # 2: the run's identity, the training time so far and a checksum (ch
 # The config keys that cannot change the training trajectory: left out of the run's identity, so
 # that a resume may run with other threads or progress bar, or a config.yaml's evaluation size edited.
 FREE_KEYS = ("resume", "progress", "threads", "figures", "env_backend", "budget.n_test", "budget.planner_n_test",
-             "budget.eval_envs", "study.name", "study.run", "study.runs_dir", "study.results_dir", "study.page")
+             "budget.eval_envs", "study.name", "study.run", "study.runs_dir", "study.results_dir", "study.page",
+             "study.stopped_dir")
 
 
 class Interrupted(RuntimeError):
@@ -123,6 +124,7 @@ class Trainer:
         # Training time of the work kept so far, across resumes; a stopped run's dropped partial
         # chunk is not in it (it is trained again).
         self.train_wall_s, self._clock = 0.0, None
+        self.carried: list[dict] = []  # each time the run was packed without its buffers (carry.py)
 
     # ------------------------------------------------------------------ state
     def state(self) -> dict:
@@ -138,6 +140,7 @@ class Trainer:
             "torch_rng": torch.get_rng_state(),
             "records": self.records,
             "curves": {str(i): torch.tensor(v, dtype=torch.int16) for i, v in self.curves.items()},
+            "carried": self.carried,
         }
 
     def load(self, state: dict, path: Path | None = None) -> None:
@@ -149,6 +152,7 @@ class Trainer:
         torch.set_rng_state(state["torch_rng"])
         self.records = state["records"]
         self.curves = {int(i): v.tolist() for i, v in state["curves"].items()}
+        self.carried = state.get("carried", [])
 
     def save(self) -> Path:
         self._tick()

@@ -92,7 +92,7 @@ def plan(cfg: TrainConfig, run_dir: Path) -> tuple[str, Any]:
     packed = stopped_dir(cfg)
     from .training import carry
 
-    if carry.is_stopped(packed):  # packed on another machine (`report --study NAME --pack-stopped RUNS_DIR`)
+    if carry.is_stopped(packed):  # packed on another machine (`report --study NAME --pack-from RUNS_DIR`)
         check_stopped_config(packed, cfg)
         carry.unpack(packed, run_dir)
         print(f"{run_dir}: continuing the stopped run packed in {packed}", flush=True)

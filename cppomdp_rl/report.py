@@ -5,6 +5,7 @@
     python -m cppomdp_rl.report --study kp_eta     # a study's kept runs and docs/results/kp_eta.md
     python -m cppomdp_rl.report --study kp_eta --keep-from experiments/runs   # keep its finished runs first
     python -m cppomdp_rl.report --study paper_budget --pack-from ~/runs  # carry its stopped runs (carry.py)
+    python -m cppomdp_rl.report --study paper_budget --pack-from ~/runs --exact  # from their last phase boundary
 
 Every `results.json` below the directory is one row; the swept keys are the config keys whose
 values differ between rows. Writes <dir>/report.csv and <dir>/report.png, and <dir>/report.md:
@@ -179,12 +180,17 @@ def main(argv=None) -> int:
     ap.add_argument("--pack-from", type=Path, metavar="RUNS_DIR",
                     help="with --study: pack the study's stopped runs in RUNS_DIR/<study>/ without their replay "
                          "buffers into experiments/stopped/<study>/, where the study continues them (on any machine)")
+    ap.add_argument("--exact", action="store_true",
+                    help="with --pack-from: pack each run as it stood at its last phase boundary, so that it resumes "
+                         "exactly (the partial phase is trained again)")
     a = ap.parse_args(argv)
     if (a.root is None) == (a.study is None):
         ap.error("give a directory or --study NAME")
     for flag, runs in (("--keep-from", a.keep_from), ("--pack-from", a.pack_from)):
         if runs is not None and (a.study is None or not (runs / a.study).is_dir()):
             ap.error(f"{flag} {runs}: needs --study NAME and a folder {runs}/<NAME>/")
+    if a.exact and a.pack_from is None:
+        ap.error("--exact goes with --pack-from RUNS_DIR")
     try:
         if a.study:
             from .config import StudyConfig
@@ -200,7 +206,10 @@ def main(argv=None) -> int:
                                stopped_root=Path(where.stopped_dir))
                 print(f"kept {len(kept)} new run(s) in {root}: {', '.join(kept) or 'none'}; wrote {page}")
             if a.pack_from is not None:
-                for run, at in pack_stopped(a.study, a.pack_from, Path(where.stopped_dir)):
+                for run, at in pack_stopped(a.study, a.pack_from, Path(where.stopped_dir), a.exact):
+                    if at is None:
+                        print(f"not packed {run}: still in its first phase, it has no phase boundary to carry")
+                        continue
                     print(f"packed {run} into {Path(where.stopped_dir) / a.study / run} at {at['phase']}, episode "
                           f"{at['phase_episodes']} ({'exact' if at['exact'] else 'buffers of ' + ', '.join(at['buffers_lost']) + ' dropped'})")
             if a.keep_from is not None or a.pack_from is not None:

@@ -206,17 +206,18 @@ def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Pat
     return newly
 
 
-def pack_stopped(name: str, runs_dir: Path, stopped_root: Path) -> list[tuple[str, dict]]:
+def pack_stopped(name: str, runs_dir: Path, stopped_root: Path, exact: bool = False) -> list[tuple[str, dict | None]]:
     """Packs each of the study's stopped runs in `runs_dir/<name>/` (a checkpoint, no results.json)
     into `stopped_root/<name>/<run>/` without replay buffers (training/carry.py), so that the study
-    continues them on another machine. Returns (run, where it stood) for each."""
+    continues them on another machine; with `exact`, from their last phase boundary. Returns (run,
+    where it stood) for each, None where `exact` found the run still in its first phase."""
     from .training import carry
 
     packed = []
     for last in sorted((runs_dir / name).glob("*/checkpoints/last.pt")):
         run = last.parent.parent
         if carry.is_stopped(run):
-            packed.append((run.name, carry.pack(run, stopped_root / name / run.name)))
+            packed.append((run.name, carry.pack(run, stopped_root / name / run.name, exact)))
     return packed
 
 

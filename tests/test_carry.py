@@ -64,6 +64,23 @@ def test_packed_inside_a_phase_resumes_and_records_what_it_lost(tmp_path, monkey
     assert results(tmp_path / "elsewhere")["carried"] == [at]
 
 
+def test_packed_exactly_from_inside_a_phase_resumes_from_its_start(tmp_path, monkeypatch, smoke_run):
+    ref_dir, ref = smoke_run(EXPERIMENT)
+    stopped_run(tmp_path / "run", 1, monkeypatch)  # inside the first phase: no boundary to carry yet
+    assert carry.pack(tmp_path / "run", tmp_path / "packed", exact=True) is None
+    assert not (tmp_path / "packed").exists()
+    stopped_run(tmp_path / "run3", 3, monkeypatch)  # the robot phase (two chunks) and one sensor chunk
+    assert checkpoint.load(tmp_path / "run3" / carry.LAST)["phase_episodes"] > 0
+    at = carry.pack(tmp_path / "run3", tmp_path / "packed", exact=True)
+    assert at == {"phase": "r1_sensors", "phase_episodes": 0, "episodes": at["episodes"], "exact": True,
+                  "buffers_lost": []} and at["episodes"] > 0
+    assert carry.pack(tmp_path / "run3", tmp_path / "inexact")["buffers_lost"] == ["sensors"]
+    carry.unpack(tmp_path / "packed", tmp_path / "elsewhere")
+    resume(tmp_path / "elsewhere", tmp_path)
+    assert_same_outcome(tmp_path / "elsewhere", ref_dir, ref)
+    assert results(tmp_path / "elsewhere")["carried"] == [at]
+
+
 def test_a_group_that_keeps_its_buffer_across_phases_is_not_exact_at_a_boundary():
     cfg = smoke_cfg(EXPERIMENT, "robot.clear_buffer_each_phase=false")
     state = {"phase_index": 1, "phase_episodes": 0, "learners": {"robot": {}, "sensors": {}}}

@@ -46,6 +46,8 @@ def test_kp_eta_smoke_study_end_to_end_then_trains_nothing(tmp_path):
     assert "report --study kp_eta --keep-from runs`" in (again / "PROVENANCE.md").read_text()
     p = cli("--study", "kp_eta", "--keep-from", "nowhere", cwd=tmp_path, module="cppomdp_rl.report")
     assert p.returncode == 2 and "--keep-from nowhere: needs --study NAME and a folder nowhere/<NAME>/" in p.stderr
+    p = cli("--study", "kp_eta", "--exact", cwd=tmp_path, module="cppomdp_rl.report")
+    assert p.returncode == 2 and "--exact goes with --pack-from RUNS_DIR" in p.stderr
 
     # Again, with no training folder left (a fresh clone holds only the kept runs): nothing trains.
     before = tree_digest(tmp_path / "results")

@@ -12,7 +12,9 @@ and every chunk starts from grids reset from its own seed, so a run packed at a 
 resumes exactly: the dropped transitions would never be sampled again. Packed inside a phase, the
 training group refills its buffer from the next chunk on (no gradient step until `warmup`
 transitions are back), so the resumed run departs from the uninterrupted one; the checkpoint says
-so (`carried`), and so does the finished run's results.json.
+so (`carried`), and so does the finished run's results.json. `pack(..., exact=True)` carries the
+buffer-free copy the trainer writes at every phase boundary (`checkpoints/phase_start.pt`)
+instead: exact, at the cost of training the partial phase again.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from pathlib import Path
 from . import checkpoint
 from .rounds import schedule
 from .run import CONFIG_FILE, load_run_config
+from .trainer import PHASE_START, without_buffers
 
 LAST = Path("checkpoints") / "last.pt"
 
@@ -38,15 +41,18 @@ def dropped_transitions(state: dict, cfg) -> list[str]:
             if g == inside or not getattr(cfg, g).clear_buffer_each_phase]
 
 
-def pack(run_dir: Path, dest: Path) -> dict:
+def pack(run_dir: Path, dest: Path, exact: bool = False) -> dict | None:
     """Writes `run_dir`'s config and buffer-free last checkpoint into `dest` (replaced whole, by one
-    rename). Returns the `carried` entry it added: where the run stood, what was dropped."""
+    rename); with `exact`, its checkpoint at the last phase boundary instead (None, and nothing
+    written, while it is still in its first phase). Returns the `carried` entry it added: where
+    the run stood, what was dropped."""
     run_dir, dest = Path(run_dir), Path(dest)
     cfg = load_run_config(run_dir)
-    state = checkpoint.load(run_dir / LAST)
+    source = LAST.with_name(PHASE_START) if exact else LAST
+    if exact and not (run_dir / source).is_file():
+        return None
+    state = without_buffers(checkpoint.load(run_dir / source))
     lost = dropped_transitions(state, cfg)
-    for learner in state["learners"].values():
-        learner.pop("buffer", None)
     phase = state["records"][state["phase_index"]]["tag"] if state["phase_index"] < len(state["records"]) else "end"
     entry = {"phase": phase, "phase_episodes": state["phase_episodes"],
              "episodes": sum(r["episodes"] for r in state["records"]), "exact": not lost, "buffers_lost": lost}

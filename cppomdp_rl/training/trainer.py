@@ -99,6 +99,16 @@ def zero_unfilled(learner: DQNLearner) -> None:
         storage._storage[len(storage):].zero_()
 
 
+# A buffer-free copy of the checkpoint at the last phase boundary (a few MB): the newest state a
+# stopped run can be carried from without its buffers and still resume exactly (carry.py).
+PHASE_START = "phase_start.pt"
+
+
+def without_buffers(state: dict) -> dict:
+    """A checkpoint's state less its replay buffers (the tensors are shared, not copied)."""
+    return {**state, "learners": {g: {k: v for k, v in s.items() if k != "buffer"} for g, s in state["learners"].items()}}
+
+
 def chunk_seed(seed: int, phase: int, chunk: int) -> int:
     return (seed * 1_000_003 + phase * 10_007 + chunk) % (2**31)
 
@@ -154,10 +164,13 @@ class Trainer:
         self.curves = {int(i): v.tolist() for i, v in state["curves"].items()}
         self.carried = state.get("carried", [])
 
-    def save(self) -> Path:
+    def save(self, phase_start: bool = False) -> Path:
         self._tick()
         path = self.ckpt_dir / "last.pt"
-        checkpoint.save(path, self.state())
+        state = self.state()
+        checkpoint.save(path, state)
+        if phase_start:  # what `report --pack-from RUNS_DIR --exact` carries when last.pt is inside a phase
+            checkpoint.save(self.ckpt_dir / PHASE_START, without_buffers(state))
         return path
 
     def _tick(self) -> None:
@@ -192,7 +205,7 @@ class Trainer:
             while self.phase_index < len(self.phases):
                 self.run_phase(self.phases[self.phase_index])
                 self.phase_index, self.phase_episodes = self.phase_index + 1, 0
-                self.save()
+                self.save(phase_start=True)
             self._tick()
         finally:
             for s, h in previous.items():

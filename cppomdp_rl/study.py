@@ -34,7 +34,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any, Optional
 
-from .config import StudyConfig, TrainConfig
+from .config import TrainConfig
 from .report import flatten
 
 # Keys that do not change what a run computes or where it is kept in the comparison with a finished run.
@@ -235,7 +235,7 @@ class StudyCallback(Callback):
         if s.name is None:
             return
         newly = collect(s.name, Path(s.runs_dir), Path(s.results_dir), Path(s.page) if s.page else None,
-                        s.get("summary"), stopped_root=Path(s.get("stopped_dir", StudyConfig.stopped_dir)))
+                        s.summary, stopped_root=Path(s.stopped_dir))
         print(f"study {s.name}: kept {len(newly)} new run(s) in {Path(s.results_dir) / s.name}"
               + (f"; page {Path(s.page) / (s.name + '.md')}" if s.page else ""))
 

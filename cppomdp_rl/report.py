@@ -208,7 +208,8 @@ def main(argv=None) -> int:
             if a.pack_from is not None:
                 for run, at in pack_stopped(a.study, a.pack_from, Path(where.stopped_dir), a.exact):
                     if at is None:
-                        print(f"not packed {run}: still in its first phase, it has no phase boundary to carry")
+                        print(f"not packed {run}: no checkpoints/phase_start.pt (still in its first phase, or trained by "
+                              "a version that did not write it)")
                         continue
                     print(f"packed {run} into {Path(where.stopped_dir) / a.study / run} at {at['phase']}, episode "
                           f"{at['phase_episodes']} ({'exact' if at['exact'] else 'buffers of ' + ', '.join(at['buffers_lost']) + ' dropped'})")

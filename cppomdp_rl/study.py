@@ -210,7 +210,7 @@ def pack_stopped(name: str, runs_dir: Path, stopped_root: Path, exact: bool = Fa
     """Packs each of the study's stopped runs in `runs_dir/<name>/` (a checkpoint, no results.json)
     into `stopped_root/<name>/<run>/` without replay buffers (training/carry.py), so that the study
     continues them on another machine; with `exact`, from their last phase boundary. Returns (run,
-    where it stood) for each, None where `exact` found the run still in its first phase."""
+    where it stood) for each, None where `exact` found no phase boundary checkpoint (carry.pack)."""
     from .training import carry
 
     packed = []

@@ -44,7 +44,7 @@ def dropped_transitions(state: dict, cfg) -> list[str]:
 def pack(run_dir: Path, dest: Path, exact: bool = False) -> dict | None:
     """Writes `run_dir`'s config and buffer-free last checkpoint into `dest` (replaced whole, by one
     rename); with `exact`, its checkpoint at the last phase boundary instead (None, and nothing
-    written, while it is still in its first phase). Returns the `carried` entry it added: where
+    written, where there is none: still in its first phase, or trained before phase_start.pt). Returns the `carried` entry it added: where
     the run stood, what was dropped."""
     run_dir, dest = Path(run_dir), Path(dest)
     cfg = load_run_config(run_dir)

@@ -89,6 +89,34 @@ def test_only_the_phase_group_changes(experiment, tmp_path, monkeypatch):
     assert later.sender is trainer.learners["sensors"].greedy
 
 
+@pytest.mark.parametrize("progress", [False, True])
+def test_without_the_bar_a_line_per_checkpoint(progress, tmp_path, capsys, monkeypatch):
+    """Studies and background runs have no progress bar: each checkpoint prints where its phase
+    stands, and the last line of each phase reports its episodes and wall time as recorded."""
+    cfg = smoke_cfg("cjcc_muling", "figures=false", f"progress={str(progress).lower()}")
+    trainer = Trainer(cfg, tmp_path)
+    saves, original = [], Trainer.save
+
+    def save(self, phase_start=False):
+        saves.append(phase_start)
+        original(self, phase_start=phase_start)
+
+    monkeypatch.setattr(Trainer, "save", save)
+    trainer.run()
+    lines = [line for line in capsys.readouterr().out.splitlines() if " episodes, " in line]
+    if progress:
+        assert lines == []
+        return
+    assert len(lines) == saves.count(False) > len(trainer.phases)  # one per chunk's checkpoint
+    ends = [line for line in lines if line.endswith("phase done") or ", phase done;" in line]
+    assert [line.split(":")[0] for line in ends] == [p.tag for p in trainer.phases]
+    for phase, line in zip(trainer.phases, ends):
+        rec = trainer.records[phase.index]
+        assert line.startswith(f"{phase.tag}: {rec['episodes']} / {phase.episodes} episodes, "
+                               f"{rec['wall_s'] / 60:.1f} min, phase done; N_step mean ")
+    assert all("min left" in line for line in lines if line not in ends)
+
+
 def test_sensor_phase_has_its_own_collector_shape(tmp_path, monkeypatch):
     """budget.sensor_num_envs / sensor_frames_per_env shape the sensor phase's collector only."""
     cfg = smoke_cfg("cjcc_muling", "figures=false", "budget.sensor_num_envs=3", "budget.sensor_frames_per_env=5")

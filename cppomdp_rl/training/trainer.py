@@ -243,11 +243,23 @@ class Trainer:
                 raise Interrupted(f"stopped by a signal; last checkpoint {self.ckpt_dir / 'last.pt'}"
                                   if (self.ckpt_dir / "last.pt").is_file() else
                                   "stopped by a signal before the first checkpoint: nothing to resume")
-            self.phase_episodes = done_eps
+            before, self.phase_episodes = self.phase_episodes, done_eps
             self.save()
+            if not cfg.progress:  # without the bar (studies, long runs in the background): a line per checkpoint
+                print(self.chunk_line(phase, done_eps - before), flush=True)
             if self.stop_requested:
                 raise Interrupted(f"stopped by a signal; last checkpoint {self.ckpt_dir / 'last.pt'}")
         bar.close()
+
+    def chunk_line(self, phase: Phase, new_episodes: int) -> str:
+        """Where a phase stands after a checkpoint: episodes, wall time, the rest at the phase's rate
+        so far, and the mean N_step of the chunk's training episodes."""
+        rec, done = self.records[phase.index], self.phase_episodes
+        left = rec["wall_s"] / max(rec["episodes"], 1) * max(phase.episodes - done, 0) / 60
+        n_step = self.curves[phase.index][-new_episodes:] if new_episodes > 0 else []
+        mean = f"; N_step mean {sum(n_step) / len(n_step):.1f}" if n_step else ""
+        return (f"{phase.tag}: {done} / {phase.episodes} episodes, {rec['wall_s'] / 60:.1f} min"
+                + (f", about {left:.0f} min left" if done < phase.episodes else ", phase done") + mean)
 
     def run_chunk(self, phase: Phase, learner: DQNLearner, chunk: int, target: int, bar) -> int:
         cfg, b = self.cfg, self.cfg.budget

@@ -108,7 +108,7 @@ def test_without_the_bar_a_line_per_checkpoint(progress, tmp_path, capsys, monke
         assert lines == []
         return
     assert len(lines) == saves.count(False) > len(trainer.phases)  # one per chunk's checkpoint
-    ends = [line for line in lines if line.endswith("phase done") or ", phase done;" in line]
+    ends = [line for line in lines if ", phase done" in line]
     assert [line.split(":")[0] for line in ends] == [p.tag for p in trainer.phases]
     for phase, line in zip(trainer.phases, ends):
         rec = trainer.records[phase.index]

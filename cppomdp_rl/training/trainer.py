@@ -254,12 +254,12 @@ class Trainer:
     def chunk_line(self, phase: Phase, new_episodes: int) -> str:
         """Where a phase stands after a checkpoint: episodes, wall time, the rest at the phase's rate
         so far, and the mean N_step of the chunk's training episodes."""
-        rec, done = self.records[phase.index], self.phase_episodes
-        left = rec["wall_s"] / max(rec["episodes"], 1) * max(phase.episodes - done, 0) / 60
+        wall, done = self.records[phase.index]["wall_s"], self.phase_episodes
         n_step = self.curves[phase.index][-new_episodes:] if new_episodes > 0 else []
         mean = f"; N_step mean {sum(n_step) / len(n_step):.1f}" if n_step else ""
-        return (f"{phase.tag}: {done} / {phase.episodes} episodes, {rec['wall_s'] / 60:.1f} min"
-                + (f", about {left:.0f} min left" if done < phase.episodes else ", phase done") + mean)
+        rest = (f", about {wall / done * (phase.episodes - done) / 60:.0f} min left" if done < phase.episodes
+                else ", phase done")
+        return f"{phase.tag}: {done} / {phase.episodes} episodes, {wall / 60:.1f} min{rest}{mean}"
 
     def run_chunk(self, phase: Phase, learner: DQNLearner, chunk: int, target: int, bar) -> int:
         cfg, b = self.cfg, self.cfg.budget

@@ -3,8 +3,10 @@
     python -m cppomdp_rl -m +study=kp_eta [hydra/launcher=local_parallel]
 
 A study is `conf/study/<name>.yaml`: it sets `study.name`, the budget, the sweep
-(`hydra.sweeper.params`) and each run's folder name `study.run`. A study of unrelated runs sweeps
-over its variant files, `conf/study/<name>/<run>.yaml`, one experiment and its overrides each.
+(`hydra.sweeper.params`) and each run's folder name `study.run`; what all training studies share
+(run folders, this module's callback, one thread per run) it takes from conf/study_base/training.yaml.
+A study of unrelated runs sweeps over its variant files, `conf/study/<name>/<run>.yaml`, one
+experiment and its overrides each.
 
 Each run trains in `<study.runs_dir>/<name>/<run>/` (checkpoints with replay buffers, TensorBoard:
 not for the repository). When the sweep ends, `StudyCallback` keeps every finished run's small

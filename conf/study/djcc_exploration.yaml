@@ -3,20 +3,13 @@
 # parameters, one variant file per run in conf/study/djcc_exploration/, 2 000 test episodes each.
 #   python -m cppomdp_rl -m +study=djcc_exploration hydra/launcher=local_parallel
 defaults:
+  - /study_base: training   # threads, progress, run folders, callback
   - override /budget: laptop
 study:
   name: djcc_exploration
 budget:
   n_test: 2000
-threads: 1
-progress: false
 hydra:
-  sweep:
-    dir: ${study.runs_dir}/${study.name}
-    subdir: ${study.run}
   sweeper:
     params:
       +study/djcc_exploration: glob(*)
-  callbacks:
-    study:
-      _target_: cppomdp_rl.study.StudyCallback

@@ -8,20 +8,13 @@
 #   python -m cppomdp_rl -m +study=djcc_team hydra/launcher=local_parallel
 # Results: experiments/results/djcc_team/ and docs/results/djcc_team.md (cppomdp_rl/study.py).
 defaults:
+  - /study_base: training   # threads, progress, run folders, callback
   - override /budget: laptop
 study:
   name: djcc_team
-threads: 1
-progress: false
 hydra:
-  sweep:
-    dir: ${study.runs_dir}/${study.name}
-    subdir: ${study.run}
   sweeper:
     params:
       +experiment: djcc_debris,djcc_muling
       seed: 0,1,2
       +study/djcc_team: vdn_aloha,qmix_aloha,difference_aloha,vdn,qmix,difference
-  callbacks:
-    study:
-      _target_: cppomdp_rl.study.StudyCallback

@@ -9,20 +9,13 @@
 # (`python -m cppomdp_rl.report --study djcc_team_paper --pack-from $HOME/runs --exact`).
 # Results: experiments/results/djcc_team_paper/ and docs/results/djcc_team_paper.md.
 defaults:
+  - /study_base: training   # threads, progress, run folders, callback
   - override /budget: paper
 study:
   name: djcc_team_paper
-threads: 1
-progress: false
 hydra:
-  sweep:
-    dir: ${study.runs_dir}/${study.name}
-    subdir: ${study.run}
   sweeper:
     params:
       +experiment: djcc_debris
       seed: 0
       +study/djcc_team: qmix_aloha
-  callbacks:
-    study:
-      _target_: cppomdp_rl.study.StudyCallback

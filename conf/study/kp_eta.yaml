@@ -6,20 +6,13 @@
 #   python -m cppomdp_rl -m +study=kp_eta hydra/launcher=local_parallel
 # Results: experiments/results/kp_eta/ and docs/results/kp_eta.md (cppomdp_rl/study.py).
 defaults:
+  - /study_base: training   # threads, progress, run folders, callback
   - override /budget: laptop
 study:
   name: kp_eta
   run: ${experiment}_Kp${env.K_p}_eta${env.eta}_s${seed}
-threads: 1          # two runs at a time on two cores (docs/performance.md, "Threads")
-progress: false
 hydra:
-  sweep:
-    dir: ${study.runs_dir}/${study.name}
-    subdir: ${study.run}
   sweeper:
     params:
       +study/kp_eta: cjcc,djcc_eta0,djcc_eta0.5,djcc_eta1,djcc_eta2
       env.K_p: 2,5,10
-  callbacks:
-    study:
-      _target_: cppomdp_rl.study.StudyCallback

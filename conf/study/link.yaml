@@ -7,22 +7,15 @@
 # and pooled by the summary (cppomdp_rl/link_study.py):
 #   python -m cppomdp_rl -m +study=link '+experiment=cjcc_debris,cc_debris,rc_debris' seed=1
 defaults:
+  - /study_base: training   # threads, progress, run folders, callback
   - override /budget: laptop
 study:
   name: link
   run: ${experiment}_${env.link.model}_p${env.link.p}_d${env.link.delay}_s${seed}
   summary: cppomdp_rl.link_study:summarize
-threads: 1
-progress: false
 hydra:
-  sweep:
-    dir: ${study.runs_dir}/${study.name}
-    subdir: ${study.run}
   sweeper:
     params:
       +experiment: cjcc_debris,cc_debris,rc_debris,cjcc_muling,cc_muling,rc_muling
       link: ideal,erasure,erasure_heavy,gilbert_elliott
       env.link.delay: 0,2
-  callbacks:
-    study:
-      _target_: cppomdp_rl.study.StudyCallback

@@ -3,21 +3,14 @@
 # one variant file per run in conf/study/longer_budget/, 2 000 test episodes each.
 #   python -m cppomdp_rl -m +study=longer_budget hydra/launcher=local_parallel
 defaults:
+  - /study_base: training   # threads, progress, run folders, callback
   - override /budget: laptop
 study:
   name: longer_budget
 budget:
   n_test: 2000
   planner_n_test: 100
-threads: 1
-progress: false
 hydra:
-  sweep:
-    dir: ${study.runs_dir}/${study.name}
-    subdir: ${study.run}
   sweeper:
     params:
       +study/longer_budget: glob(*)
-  callbacks:
-    study:
-      _target_: cppomdp_rl.study.StudyCallback

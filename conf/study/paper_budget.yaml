@@ -9,21 +9,14 @@
 # --pack-from $HOME/runs --exact`, commit experiments/stopped/, run the same command there.
 # Results: experiments/results/paper_budget/ and docs/results/paper_budget.md.
 defaults:
+  - /study_base: training   # threads, progress, run folders, callback
   - override /budget: paper
 study:
   name: paper_budget
   run: ${experiment}_s${seed}
   summary: cppomdp_rl.reproduction:summarize
-threads: 1
-progress: false
 hydra:
-  sweep:
-    dir: ${study.runs_dir}/${study.name}
-    subdir: ${study.run}
   sweeper:
     params:
       +study/reproduce: cjcc_muling,cjcc_debris,djcc_muling,djcc_debris,oc_muling,oc_debris,cc_muling,cc_debris,rc_muling,rc_debris
       seed: 0
-  callbacks:
-    study:
-      _target_: cppomdp_rl.study.StudyCallback

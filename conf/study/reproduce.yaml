@@ -6,21 +6,14 @@
 # One setting, one seed: add +study/reproduce=cjcc_muling seed=0. Table II's budget: +study=paper_budget.
 # Results: experiments/results/reproduce/ and docs/results/reproduce.md (cppomdp_rl/study.py).
 defaults:
+  - /study_base: training   # threads, progress, run folders, callback
   - override /budget: laptop
 study:
   name: reproduce
   run: ${experiment}_s${seed}
   summary: cppomdp_rl.reproduction:summarize
-threads: 1          # two runs at a time on two cores (docs/performance.md, "Threads")
-progress: false
 hydra:
-  sweep:
-    dir: ${study.runs_dir}/${study.name}
-    subdir: ${study.run}
   sweeper:
     params:  # the learned channels first: they take longest
       +study/reproduce: cjcc_muling,cjcc_debris,djcc_muling,djcc_debris,oc_muling,oc_debris,cc_muling,cc_debris,rc_muling,rc_debris
       seed: 0,1,2
-  callbacks:
-    study:
-      _target_: cppomdp_rl.study.StudyCallback

@@ -9,21 +9,14 @@
 # from cppomdp_rl/reproduction.py. Results: experiments/results/reproduce_hour/ and
 # docs/results/reproduce_hour.md. The laptop-shape reproduction stays as +study=reproduce.
 defaults:
+  - /study_base: training   # threads, progress, run folders, callback
   - override /budget: hour
 study:
   name: reproduce_hour
   run: ${experiment}_s${seed}
   summary: cppomdp_rl.reproduction:summarize
-threads: 1          # two runs at a time on two cores (docs/performance.md, "Threads")
-progress: false
 hydra:
-  sweep:
-    dir: ${study.runs_dir}/${study.name}
-    subdir: ${study.run}
   sweeper:
     params:  # the longest first
       +study/reproduce: djcc_muling,cjcc_muling,djcc_debris,cjcc_debris
       seed: 0,1,2
-  callbacks:
-    study:
-      _target_: cppomdp_rl.study.StudyCallback

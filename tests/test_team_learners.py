@@ -5,14 +5,14 @@
 - the difference reward against a direct slot-by-slot re-simulation of every transmitting buoy's
   window with that buoy silent;
 - a two-buoy toy where independent learners on SPEC's window reward fall silent and the mixing
-  learners and the difference credit find the collision-free schedule.
+  learners and the difference credit find the collision-free schedule; when both buoys hold the
+  block, QMIX's monotonic value picks one fixed sender, and falls silent once collisions outweigh it.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
-from types import SimpleNamespace
 
 import pytest
 import torch
@@ -20,9 +20,10 @@ from tensordict import TensorDict
 
 from cppomdp_rl import CPPOMDPEnv
 from cppomdp_rl.config import TrainConfig, flat_dict
+from cppomdp_rl.envs.collision_game import CollisionGame, train_on_game
 from cppomdp_rl.envs.config import EnvConfig
 from cppomdp_rl.envs.sensor_decision_env import SensorDecisionEnv
-from cppomdp_rl.learners.dqn import DQNConfig, DQNLearner, greedy_policy, make_learner
+from cppomdp_rl.learners.dqn import DQNConfig, greedy_policy, make_learner
 from cppomdp_rl.learners.mixers import MixingLearner, mixer_network
 from cppomdp_rl.training.trainer import FREE_KEYS, LATER_DEFAULTS, run_identity
 
@@ -159,75 +160,43 @@ def test_difference_reward_equals_a_direct_resimulation(task):
 
 
 # ----------------------------------------------------------------------------- two-buoy toy
-# One-shot game: in each state one of two buoys holds the valuable block (it sees which). The
-# robot's window reward is BASE, plus VALUE when the valuable block arrives alone; a collision
-# delivers nothing and costs ETA per collider. Under ε-greedy exploration (ε = 0.4: the other buoy
-# transmits 20 % of the time) SPEC's window reward makes transmitting the valuable block a loss
-# (a collider forfeits BASE: 0.8·11 − 0.2·0.5 < 10), while the team reward and the difference
-# credit see only the stakes (0.8·1 − 0.2·1 > 0): the valuable buoy transmits, the other is silent.
-BASE, VALUE, ETA, EPS = 10.0, 1.0, 0.5, 0.4
-TOY = SimpleNamespace(n_sensors=2, sensor_actions=2, aoi_max=1, N=2, block=1)
+# The one-slot collision game (envs/collision_game.py), base 10, value 1. Own holders, η = 0.5:
+# under ε-greedy exploration (ε = 0.4: the other buoy transmits 20 % of the time) SPEC's window
+# reward makes transmitting the valuable block a loss (a collider forfeits the base:
+# 0.8·11 − 0.2·0.5 < 10), while the team reward and the difference credit see only the stakes
+# (0.8·1 − 0.2·1 > 0): the holder transmits, the other is silent.
+TOY = CollisionGame(n_buoys=2, holders="own", eta=0.5)
 
 
-def toy_batch(learner: DQNLearner, credit: str, B: int, g: torch.Generator) -> TensorDict:
-    valuable = torch.randint(2, (B,), generator=g)
-    obs = torch.ones(B, 2, 5, 2, 2, dtype=torch.uint8)
-    obs[torch.arange(B), valuable, 4, 0, 0] = 3
-    td = TensorDict({("sensors", "observation"): obs}, batch_size=[B])
-    action = learner.explore(td).get(("sensors", "action")) if learner is not None else None
-
-    def team_of(a):
-        n_tx = a.sum(-1)
-        delivered = (n_tx == 1) & (a.gather(-1, valuable[:, None]).squeeze(-1) == 1)
-        return BASE + VALUE * delivered - ETA * torch.where(n_tx >= 2, n_tx, 0)
-
-    team = team_of(action)
-    collided = (action == 1) & (action.sum(-1, keepdim=True) >= 2)
-    if credit == "window":
-        per_buoy = torch.where(collided, -ETA, team[:, None] + ETA * collided.sum(-1, keepdim=True))
-    else:
-        per_buoy = torch.stack([team - team_of(action.index_fill(1, torch.tensor([i]), 0)) for i in range(2)], -1)
-        per_buoy = per_buoy * action
-    done = torch.ones(B, 1, 1, dtype=torch.bool)
-    return TensorDict({
-        ("sensors", "observation"): obs[:, None], ("sensors", "action"): action[:, None],
-        ("next", "sensors", "observation"): obs[:, None], ("next", "sensors", "reward"): per_buoy[:, None, :, None],
-        ("next", "team", "reward"): team[:, None, None], ("next", "done"): done, ("next", "terminated"): done,
-    }, batch_size=[B, 1])
-
-
-def train_toy(learner_kind: str, credit: str, seed: int) -> float:
+def delivered(learner_kind: str, credit: str) -> float:
     """The share of test states where the greedy buoys deliver the valuable block without collision."""
-    torch.manual_seed(seed)
-    cfg = DQNConfig(network="mlp", learner=learner_kind, credit=credit, lr=3e-3, batch_size=64, warmup=256,
-                    updates_per_batch=4, buffer_size=4096, eps_init=EPS, eps_end=EPS, gamma=0.0)
-    learner = make_learner("sensors", cfg, TOY)
-    g = torch.Generator().manual_seed(seed)
-    for _ in range(150):
-        learner.add(toy_batch(learner, credit, 64, g))
-        learner.update()
-    test = toy_batch(learner, credit, 1000, g).get("sensors")
-    obs = test.get("observation")[:, 0]
-    action = learner.greedy(TensorDict({("sensors", "observation"): obs}, batch_size=[1000])).get(("sensors", "action"))
-    valuable = (obs[:, :, 4, 0, 0] == 3).long().argmax(-1)
-    wanted = torch.nn.functional.one_hot(valuable, 2)
-    return float((action == wanted).all(-1).float().mean())
+    return train_on_game(TOY, learner_kind, credit, seed=0)["delivered"]
 
 
 @pytest.mark.parametrize("learner_kind,credit", [("vdn", "window"), ("qmix", "window"), ("independent", "difference")])
 def test_toy_team_learners_find_the_collision_free_schedule(learner_kind, credit):
-    assert train_toy(learner_kind, credit, seed=0) >= 0.95
+    assert delivered(learner_kind, credit) >= 0.95
 
 
 def test_toy_independent_learners_fall_silent():
-    assert train_toy("independent", "window", seed=0) <= 0.05  # the mixer switched off
+    assert delivered("independent", "window") <= 0.05  # the mixer switched off
+
+
+def test_qmix_picks_one_sender_when_both_hold_the_block_unless_collisions_outweigh_it():
+    """Both buoys hold the block: "transmit only if the other is silent". QMIX breaks the symmetry
+    into one fixed sender while a transmission pays under the partner's exploration ((1 − 2p)·value
+    > 2p·η, p = 0.2: η < 1.5); at η = 2 the monotonic value learns silence."""
+    out = train_on_game(CollisionGame(n_buoys=2, holders="shared", eta=0.5), "qmix", "window", seed=0)
+    assert out["delivered"] >= 0.95 and sorted(out["sender_share"]) == [0.0, 1.0], out
+    out = train_on_game(CollisionGame(n_buoys=2, holders="shared", eta=2.0), "qmix", "window", seed=0)
+    assert out["silent"] >= 0.95, out
 
 
 def test_mixing_learner_state_round_trips_and_sets_the_run_identity():
     torch.manual_seed(0)
     cfg = DQNConfig(network="mlp", learner="qmix")
-    a, b = make_learner("sensors", cfg, TOY), make_learner("sensors", cfg, TOY)
-    batch = toy_batch(a, "window", 32, torch.Generator().manual_seed(0)).reshape(-1)
+    a, b = make_learner("sensors", cfg, TOY.env_cfg), make_learner("sensors", cfg, TOY.env_cfg)
+    batch = TOY.transitions(a, "window", 32, torch.Generator().manual_seed(0))[0].reshape(-1)
     assert not torch.allclose(a.loss(batch)["loss"], b.loss(batch)["loss"])
     b.load_state_dict(a.state_dict())
     torch.testing.assert_close(a.loss(batch)["loss"], b.loss(batch)["loss"], rtol=0, atol=0)

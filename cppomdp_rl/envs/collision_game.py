@@ -28,6 +28,8 @@ from typing import Optional
 import torch
 from tensordict import TensorDict
 
+from ..learners.dqn import DQNConfig, make_learner
+
 HOLDERS = ("own", "shared")
 
 
@@ -61,10 +63,14 @@ class CollisionGame:
         obs[..., 4, 0, 0] = torch.where(holder, 3, 1).to(torch.uint8)
         return obs, holder
 
+    @staticmethod
+    def delivered(action: torch.Tensor, holder: torch.Tensor) -> torch.Tensor:
+        """[B] bool: exactly one transmitter, and it holds the block."""
+        return (action.sum(-1) == 1) & ((action * holder).sum(-1) == 1)
+
     def team_reward(self, action: torch.Tensor, holder: torch.Tensor) -> torch.Tensor:
         n_tx = action.sum(-1)
-        delivered = (n_tx == 1) & ((action * holder).sum(-1) == 1)
-        return self.base + self.value * delivered - self.eta * torch.where(n_tx >= 2, n_tx, 0)
+        return self.base + self.value * self.delivered(action, holder) - self.eta * torch.where(n_tx >= 2, n_tx, 0)
 
     def buoy_rewards(self, action: torch.Tensor, holder: torch.Tensor, credit: str) -> torch.Tensor:
         team = self.team_reward(action, holder)
@@ -97,9 +103,9 @@ class CollisionGame:
         obs, holder = self.draw(B, g)
         action = learner.greedy(TensorDict({("sensors", "observation"): obs}, batch_size=[B])).get(("sensors", "action"))
         n_tx = action.sum(-1)
-        delivered = (n_tx == 1) & ((action * holder).sum(-1) == 1)
         senders = action.float().mean(0)
-        return {"delivered": float(delivered.float().mean()), "collided": float((n_tx >= 2).float().mean()),
+        return {"delivered": float(self.delivered(action, holder).float().mean()),
+                "collided": float((n_tx >= 2).float().mean()),
                 "silent": float((n_tx == 0).float().mean()), "sender_share": [round(float(s), 4) for s in senders]}
 
 
@@ -107,8 +113,6 @@ def train_on_game(game: CollisionGame, learner_kind: str, credit: str, seed: int
                   eps: float = 0.4, explore_probs: Optional[list[float]] = None, test_states: int = 1000) -> dict:
     """Train a sensor learner on `batches` batches of 64 one-slot episodes (4 gradient steps each,
     fixed ε) and read its greedy schedule on fresh states."""
-    from ..learners.dqn import DQNConfig, make_learner
-
     torch.manual_seed(seed)
     cfg = DQNConfig(network="mlp", learner=learner_kind, credit=credit, lr=3e-3, batch_size=64, warmup=256,
                     updates_per_batch=4, buffer_size=4096, eps_init=eps, eps_end=eps, gamma=0.0,

@@ -7,8 +7,10 @@ Reads only committed files: experiments/results/reproduce_hour/*/ (budget=hour, 
 experiments/results/reproduce/*/ (budget=laptop), experiments/results/paper_budget/*/
 (budget=paper) and experiments/results/belief_planner/results.json. Writes docs/results/headline.md
 (every column) and into README.md, between the `<!-- headline:start -->` and
-`<!-- headline:end -->` markers, the same table without the laptop column. With --check it writes
-nothing and exits 1 if either file differs from what it would write.
+`<!-- headline:end -->` markers, the same table without the laptop column. Also the buoys' learners
+on DJCC at the laptop budget (team_table: experiments/results/djcc_team/, the independent baselines
+of reproduce/ and djcc_exploration/), between `<!-- team:start -->` and `<!-- team:end -->`. With
+--check it writes nothing and exits 1 if either file differs from what it would write.
 """
 
 from __future__ import annotations
@@ -30,26 +32,36 @@ STRATEGIES = ("oc", "cjcc", "djcc", "cc", "rc")
 # CJCC: beside the learned laptop-budget senders; DJCC: its round-1 sender (ALOHA).
 BELIEF_INFO = {"oc": "OC", "cc": "CC", "rc": "RC", "djcc": "DJCC round 1 (ALOHA)", "cjcc": "CJCC sender"}
 START, END = "<!-- headline:start -->", "<!-- headline:end -->"
+TEAM_START, TEAM_END = "<!-- team:start -->", "<!-- team:end -->"
+# Where the laptop-budget DJCC runs of each buoy learner live: (study, run-folder glob). The paper's
+# independent learners with uniform ε come from the reproduction; with ALOHA-weighted exploration
+# from djcc_exploration (debris, 2 000 test episodes each); VDN, QMIX and the difference credit from
+# djcc_team.
+TEAM_SOURCES = (("reproduce", "djcc_*_s?"), ("djcc_exploration", "aloha_explore_eps0.2-0.01_s?"),
+                ("djcc_team", "djcc_*_s?"))
 # (column, the study whose kept runs fill it, the command that trains them)
 BUDGETS = (("hour budget", "reproduce_hour", "`make reproduce`"),
-           ("laptop budget", "reproduce", "`python -m cppomdp_rl -m +study=reproduce`"),
-           ("Table II budget", "paper_budget", "`python -m cppomdp_rl -m +study=paper_budget`"))
+           ("laptop budget", "reproduce", "`+study=reproduce`"),
+           ("Table II budget", "paper_budget", "`+study=paper_budget`"))
 README_LEAVES_OUT = ("laptop budget",)  # README's table: within its size; docs/results/headline.md has all
 
 
 def learned(runs: Path, setting: str) -> str:
     """'median [p5–p95], success' over the pooled test episodes of every seed of `setting`."""
     dirs = sorted(d for d in runs.glob(f"{setting}_s*") if (d / "results.json").is_file())
-    if not dirs:
-        return "not trained yet"
+    return learned_dirs(dirs) if dirs else "not trained yet"
+
+
+def learned_dirs(dirs: list[Path], seeds: str = ", {} seeds") -> str:
+    """'median [p5–p95], success' over the pooled test episodes of these runs, then `seeds` filled with
+    their count where there are several."""
     n = np.concatenate([np.load(d / "n_step_test.npy") for d in dirs]).astype(float)
     results = [json.loads((d / "results.json").read_text()) for d in dirs]
     w = [r["evaluation"]["episodes"] if "episodes" in r["evaluation"] else r["config"]["budget"]["n_test"]
          for r in results]
     success = sum(r["evaluation"]["success_rate"] * k for r, k in zip(results, w)) / sum(w)
     p5, p50, p95 = np.percentile(n, [5, 50, 95])
-    seeds = f", {len(dirs)} seeds" if len(dirs) > 1 else ""
-    return f"{p50:.0f} [{p5:.0f}–{p95:.0f}], {success:.1%}{seeds}"
+    return f"{p50:.0f} [{p5:.0f}–{p95:.0f}], {success:.1%}" + (seeds.format(len(dirs)) if len(dirs) > 1 else "")
 
 
 def belief(rows: list[dict], task: str, strategy: str) -> str:
@@ -75,7 +87,7 @@ def table(leave_out: tuple[str, ...] = ()) -> str:
         "N_step on the greedy test episodes: median [5th–95th percentile], success (episodes finished "
         "before K = 100), seeds pooled. "
         + "; ".join(f"{col[0].upper()}{col[1:]}: {cmd}" for col, _, cmd in budgets)
-        + "; belief planner: `python -m cppomdp_rl.evaluate -m +study=belief_planner`.",
+        + "; belief planner: `cppomdp_rl.evaluate -m +study=belief_planner`.",
         "",
         "| task | setting | paper median | " + " | ".join(col for col, _, _ in budgets)
         + " | belief planner, same information |",
@@ -90,12 +102,69 @@ def table(leave_out: tuple[str, ...] = ()) -> str:
     return "\n".join(lines) + "\n"
 
 
-def spliced(readme: str, body: str) -> str:
-    if START not in readme or END not in readme:
-        raise ValueError(f"README.md has no {START} … {END} block to fill")
-    head, rest = readme.split(START, 1)
-    _, tail = rest.split(END, 1)
-    return f"{head}{START}\n{body}{END}{tail}"
+TEAM_ORDER = ("independent", "VDN", "QMIX", "difference")
+
+
+def team_variant(config: dict) -> tuple[str, str]:
+    """(learner, exploration) of a DJCC run's buoys; the difference credit is named as the learner
+    (its runs are independent learners); runs older than these keys: the paper's learner."""
+    s = config["sensors"]
+    learner = {"vdn": "VDN", "qmix": "QMIX"}.get(s.get("learner"), "independent")
+    if s.get("credit") == "difference":
+        learner = "difference" if learner == "independent" else f"{learner} + difference"
+    return learner, "ε uniform" if s.get("explore_probs") is None else "ALOHA"
+
+
+def laptop_median(setting: str) -> str:
+    dirs = sorted((RESULTS / "reproduce").glob(f"{setting}_s?"))
+    return f"{np.median(np.concatenate([np.load(d / 'n_step_test.npy') for d in dirs])):.0f}" if dirs else "–"
+
+
+def team_table() -> str:
+    """One row per buoy learner (or credit) × exploration at the laptop budget, per task: transmissions /
+    collisions per communication slot (mean over seeds), pooled N_step median [5th–95th], success;
+    the caption gives CJCC's and CC's medians at the same budget, the issue's yardsticks."""
+    runs: dict[tuple, dict[str, list[Path]]] = {}
+    for study, pattern in TEAM_SOURCES:
+        for d in sorted((RESULTS / study).glob(pattern)):
+            if not (d / "results.json").is_file():
+                continue
+            r = json.loads((d / "results.json").read_text())
+            if r["strategy"] != "djcc" or r["config"]["budget"]["name"] != "laptop":
+                continue
+            runs.setdefault(team_variant(r["config"]), {}).setdefault(r["scenario"], []).append(d)
+    lines = ["DJCC, laptop budget, by buoy learner: tx / collisions per comm slot (seed mean), N_step median "
+             "[5th–95th], success (pooled; (k) seeds), train min; –: not trained. `+study=djcc_team`; "
+             "independent: `+study=reproduce`, `djcc_exploration` (2 000 test episodes). CJCC / CC: "
+             + ", ".join(f"{task} {laptop_median(f'cjcc_{task}')} / {laptop_median(f'cc_{task}')}" for task in TASKS)
+             + ".",
+             "",
+             "| learner | exploration | debris: tx / coll | debris: N_step, success | muling: tx / coll "
+             "| muling: N_step, success | min |",
+             "|---|---|---|---|---|---|---|"]
+    rank = {name: i for i, name in enumerate(TEAM_ORDER)}
+    for variant in sorted(runs, key=lambda v: (rank.get(v[0], len(rank)), v[1] != "ε uniform", v)):
+        cells, minutes = [], []
+        for task in TASKS:
+            dirs = runs[variant].get(task, [])
+            if not dirs:
+                cells += ["–", "–"]
+                continue
+            ev = [json.loads((d / "results.json").read_text()) for d in dirs]
+            tx = np.mean([r["evaluation"]["transmissions_per_comm_slot"] for r in ev])
+            coll = np.mean([r["evaluation"]["collisions_per_comm_slot"] for r in ev])
+            minutes += [r["train_wall_s"] / 60 for r in ev]
+            cells += [f"{tx:.2f} / {coll:.3f}", learned_dirs(dirs, seeds=" ({})")]
+        lines.append("| " + " | ".join(variant) + " | " + " | ".join(cells) + f" | {np.mean(minutes):.0f} |")
+    return "\n".join(lines) + "\n"
+
+
+def spliced(readme: str, body: str, start: str = START, end: str = END) -> str:
+    if start not in readme or end not in readme:
+        raise ValueError(f"README.md has no {start} … {end} block to fill")
+    head, rest = readme.split(start, 1)
+    _, tail = rest.split(end, 1)
+    return f"{head}{start}\n{body}{end}{tail}"
 
 
 def main(argv=None) -> int:
@@ -104,8 +173,10 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     page = ROOT / "docs" / "results" / "headline.md"
     readme = ROOT / "README.md"
-    want = {page: "# Headline results\n\n" + table(),
-            readme: spliced(readme.read_text(), table(leave_out=README_LEAVES_OUT))}
+    team = team_table()
+    want = {page: "# Headline results\n\n" + table() + "\n## The buoys' learners on DJCC\n\n" + team,
+            readme: spliced(spliced(readme.read_text(), table(leave_out=README_LEAVES_OUT)), team,
+                            TEAM_START, TEAM_END)}
     stale = [p for p, text in want.items() if not p.is_file() or p.read_text() != text]
     if a.check:
         for p in stale:

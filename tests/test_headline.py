@@ -44,3 +44,37 @@ def test_readme_table_is_the_page_table_without_the_columns_it_leaves_out():
     assert not any(col in short.splitlines()[2] for col in headline.README_LEAVES_OUT)
     for long_row, short_row in zip(full.splitlines()[2:], short.splitlines()[2:], strict=True):
         assert long_row.count("|") == short_row.count("|") + len(headline.README_LEAVES_OUT)
+
+
+def fake_djcc_run(root: Path, study: str, name: str, task: str, sensors: dict, n_step: list[int],
+                  tx: float, budget: str = "laptop") -> None:
+    d = root / study / name
+    d.mkdir(parents=True)
+    np.save(d / "n_step_test.npy", np.asarray(n_step, dtype=np.int16))
+    (d / "results.json").write_text(json.dumps({
+        "strategy": "djcc", "scenario": task, "train_wall_s": 600.0,
+        "config": {"sensors": sensors, "budget": {"name": budget, "n_test": len(n_step)}},
+        "evaluation": {"episodes": len(n_step), "success_rate": 0.5, "transmissions_per_comm_slot": tx,
+                       "collisions_per_comm_slot": 0.0}}))
+
+
+def test_team_variant_names_learner_credit_and_exploration():
+    assert headline.team_variant({"sensors": {}}) == ("independent", "ε uniform")  # runs older than the keys
+    assert headline.team_variant({"sensors": {"learner": "qmix", "credit": "window",
+                                              "explore_probs": [0.9, 0.1]}}) == ("QMIX", "ALOHA")
+    assert headline.team_variant({"sensors": {"learner": "independent", "credit": "difference"}}) == \
+        ("difference", "ε uniform")
+
+
+def test_team_table_groups_runs_by_variant_and_task(tmp_path, monkeypatch):
+    monkeypatch.setattr(headline, "RESULTS", tmp_path)
+    qmix = {"learner": "qmix", "credit": "window", "explore_probs": [0.9, 0.1]}
+    fake_djcc_run(tmp_path, "reproduce", "djcc_debris_s0", "debris", {}, [40] * 10, 0.0)
+    fake_djcc_run(tmp_path, "djcc_team", "djcc_debris_qmix_s0", "debris", qmix, [20] * 10, 0.2)
+    fake_djcc_run(tmp_path, "djcc_team", "djcc_debris_qmix_s1", "debris", qmix, [30] * 10, 0.4)
+    fake_djcc_run(tmp_path, "djcc_team", "djcc_muling_qmix_s0", "muling", qmix, [50] * 10, 0.1,
+                  budget="paper")  # another budget: left out
+    rows = [r for r in headline.team_table().splitlines() if r.startswith("| ") and "---" not in r][1:]
+    assert rows[0].startswith("| independent | ε uniform | 0.00 / 0.000 | 40 [40–40], 50.0% | – | – |"), rows
+    assert rows[1].startswith("| QMIX | ALOHA | 0.30 / 0.000 | 25 [20–30], 50.0% (2) | – | – | 10 |"), rows
+    assert len(rows) == 2

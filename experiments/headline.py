@@ -124,7 +124,7 @@ def team_table() -> str:
     """One row per buoy learner (or credit) × exploration at the laptop budget, per task: transmissions /
     collisions per communication slot (mean over seeds), pooled N_step median [5th–95th], success;
     the caption gives CJCC's and CC's medians at the same budget, the issue's yardsticks."""
-    runs: dict[tuple, dict[str, list[Path]]] = {}
+    runs: dict[tuple, dict[str, list[tuple[Path, dict]]]] = {}  # variant -> task -> (run, results)
     for study, pattern in TEAM_SOURCES:
         for d in sorted((RESULTS / study).glob(pattern)):
             if not (d / "results.json").is_file():
@@ -132,7 +132,7 @@ def team_table() -> str:
             r = json.loads((d / "results.json").read_text())
             if r["strategy"] != "djcc" or r["config"]["budget"]["name"] != "laptop":
                 continue
-            runs.setdefault(team_variant(r["config"]), {}).setdefault(r["scenario"], []).append(d)
+            runs.setdefault(team_variant(r["config"]), {}).setdefault(r["scenario"], []).append((d, r))
     lines = ["DJCC, laptop budget, by buoy learner: tx / collisions per comm slot (seed mean), N_step median "
              "[5th–95th], success (pooled; (k) seeds), train min; –: not trained. `+study=djcc_team`; "
              "independent: `+study=reproduce`, `djcc_exploration` (2 000 test episodes). CJCC / CC: "
@@ -146,11 +146,11 @@ def team_table() -> str:
     for variant in sorted(runs, key=lambda v: (rank.get(v[0], len(rank)), v[1] != "ε uniform", v)):
         cells, minutes = [], []
         for task in TASKS:
-            dirs = runs[variant].get(task, [])
-            if not dirs:
+            kept = runs[variant].get(task, [])
+            if not kept:
                 cells += ["–", "–"]
                 continue
-            ev = [json.loads((d / "results.json").read_text()) for d in dirs]
+            dirs, ev = [d for d, _ in kept], [r for _, r in kept]
             tx = np.mean([r["evaluation"]["transmissions_per_comm_slot"] for r in ev])
             coll = np.mean([r["evaluation"]["collisions_per_comm_slot"] for r in ev])
             minutes += [r["train_wall_s"] / 60 for r in ev]

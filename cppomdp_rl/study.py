@@ -160,7 +160,7 @@ def study_summary(name: str) -> Optional[str]:
 def add_provenance(out: Path, kept: list[str], command: Optional[str] = None, what: str = "runs kept") -> None:
     """One entry in <out>/PROVENANCE.md per call that kept runs (or added an evaluation study's rows):
     a later call may only add runs."""
-    from .training.run import cpu_name
+    from .machine import cpu_name
 
     root = Path(__file__).resolve().parent.parent
     git = lambda *a: subprocess.run(["git", *a], capture_output=True, text=True, cwd=root).stdout.strip()  # noqa: E731

@@ -19,7 +19,7 @@ from pathlib import Path
 import torch
 
 from cppomdp_rl.envs.collision_game import CollisionGame, train_on_game
-from cppomdp_rl.training.run import cpu_name
+from cppomdp_rl.machine import cpu_name
 
 REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "experiments" / "results" / "collision_game" / "results.json"

@@ -14,13 +14,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import time
 from pathlib import Path
 
 import torch
 
 from ..envs import CPPOMDPEnv, fused
+from ..machine import cpu_name
 
 
 def batched_rate(task: str, channel: str, B: int, seconds: float, device: str, backend: str = "auto") -> float:
@@ -86,7 +86,7 @@ def main(argv=None):
                 print(f"{backend:6s} {channel:12s} B={B:5d}  {rate:12,.0f} slots/s (best {rates[-1]:12,.0f})"
                       f"   loop {loop:9,.0f}   x{rate / loop:7.1f}", flush=True)
     result = {
-        "benchmark": "env_throughput", "device": a.device, "machine": platform.processor() or platform.machine(),
+        "benchmark": "env_throughput", "device": a.device, "machine": cpu_name(),
         "cpus": os.cpu_count(), "torch_threads": torch.get_num_threads(), "torch": torch.__version__, "rows": rows,
     }
     Path(a.out).parent.mkdir(parents=True, exist_ok=True)

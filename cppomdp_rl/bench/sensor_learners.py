@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import time
 from dataclasses import replace
 
 import torch
 
+from ..machine import cpu_name
 from .training import LoopBatches, budget_config, write
 
 VARIANTS = {"independent/window": {}, "independent/difference": {"credit": "difference"},
@@ -55,7 +55,7 @@ def main(argv=None):
               f"episode  ({loop.episodes} episodes)", flush=True)
     write({"benchmark": "sensor_learners", "budget": a.budget, "task": a.task, "num_envs": num_envs,
            "frames_per_env": frames_per_env, "updates_per_batch": cfg.sensors.updates_per_batch,
-           "torch_threads": torch.get_num_threads(), "machine": platform.processor() or platform.machine(),
+           "torch_threads": torch.get_num_threads(), "machine": cpu_name(),
            "cpus": os.cpu_count(), "torch": torch.__version__, "rows": rows}, a.out)
 
 

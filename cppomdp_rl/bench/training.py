@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -28,6 +27,7 @@ from ..config import BudgetConfig
 from ..envs import CPPOMDPEnv, EnvConfig, fused
 from ..envs.sensor_decision_env import SensorDecisionEnv
 from ..learners.dqn import DQNConfig, DQNLearner, make_learner
+from ..machine import cpu_name
 from ..senders.base import CommSlotsOnly
 
 
@@ -224,7 +224,7 @@ def main(argv=None):
     if a.batches < 1 or a.ceiling_every < 1:
         raise ValueError(f"--batches={a.batches} and --ceiling-every={a.ceiling_every} must be >= 1")
     meta = {"env_backend": a.env_backend, "torch_threads": torch.get_num_threads(),
-            "machine": platform.processor() or platform.machine(), "cpus": os.cpu_count(), "torch": torch.__version__}
+            "machine": cpu_name(), "cpus": os.cpu_count(), "torch": torch.__version__}
     if a.budget:
         rows, projected = budget_rows(a.budget, a.task, a.batches, a.ceiling_every, a.env_backend, a.precision)
         out = {"benchmark": "training", "budget": a.budget, "task": a.task, "precision": a.precision, **meta,
@@ -249,7 +249,7 @@ def main(argv=None):
               f"-> {r['fraction_of_ceiling']:.0%} of the ceiling", flush=True)
     out = {"benchmark": "training", "task": a.task, "channel": a.channel, "num_envs": a.num_envs,
            "frames_per_env": a.frames_per_env, "env_backend": a.env_backend, "torch_threads": torch.get_num_threads(),
-           "machine": platform.processor() or platform.machine(), "torch": torch.__version__, "rows": rows}
+           "machine": cpu_name(), "torch": torch.__version__, "rows": rows}
     write(out, a.out)
 
 

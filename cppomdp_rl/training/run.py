@@ -15,24 +15,13 @@ import torch
 from omegaconf import OmegaConf
 
 from ..config import TrainConfig, validate
+from ..machine import cpu_name
 from . import checkpoint, figures
 from .evaluation import evaluate
 from .trainer import Trainer, curve
 
 CONFIG_FILE = "config.yaml"
 RESUME_OVERRIDES = ("threads", "progress")  # cannot change what a run computes: a resume may set them
-
-
-def cpu_name() -> str:
-    """The processor's model name (Linux: /proc/cpuinfo), else what `platform` knows. Recorded with
-    each run: the same config trains to other figures on another CPU (docs/performance.md)."""
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def load_run_config(run_dir: Path) -> TrainConfig:

@@ -37,3 +37,20 @@ def test_sensor_learner_bench_runs_each_variant_on_the_same_batches(tmp_path):
     assert set(rows) == set(VARIANTS)
     frames = {row["decisions_per_s"] * row["seconds"] for row in rows.values()}
     assert len({round(f) for f in frames}) == 1 and all(row["ms_per_sensor_episode"] > 0 for row in rows.values())
+
+
+def test_committed_paper_bench_is_the_paper_budget_and_matches_docs():
+    """experiments/bench/training_paper.json (docs/performance.md's Table II rows) was written by
+    `--budget paper` with the budget's own learner settings, and performance.md quotes its rows."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    r = json.loads((root / "experiments/bench/training_paper.json").read_text())
+    paper = budget_config("paper", "cjcc", "muling", "fp32")
+    assert r["budget"] == "paper" and r["machine"] and set(r["projected_run_minutes"]) == {"cjcc", "djcc", "cc", "rc", "oc"}
+    doc = (root / "docs/performance.md").read_text()
+    for row in r["rows"]:
+        upb = paper.robot.updates_per_batch if row["group"] == "robot" else paper.sensors.updates_per_batch
+        assert row["updates_per_batch"] == upb and row["num_envs"] == paper.budget.num_envs
+        assert f"| {row['robot_slots_per_s']:,.0f} | ".replace(",", " ") in doc, row["phase_type"]
+        assert f"| {row['fraction_of_ceiling']:.0%} |".replace("%", " %") in doc, row["phase_type"]

@@ -37,6 +37,7 @@ from pathlib import Path
 from typing import Any, Optional
 
 from .config import TrainConfig
+from .machine import cpu_name
 from .report import flatten
 
 # Keys that do not change what a run computes or where it is kept in the comparison with a finished run.
@@ -160,8 +161,6 @@ def study_summary(name: str) -> Optional[str]:
 def add_provenance(out: Path, kept: list[str], command: Optional[str] = None, what: str = "runs kept") -> None:
     """One entry in <out>/PROVENANCE.md per call that kept runs (or added an evaluation study's rows):
     a later call may only add runs."""
-    from .machine import cpu_name
-
     root = Path(__file__).resolve().parent.parent
     git = lambda *a: subprocess.run(["git", *a], capture_output=True, text=True, cwd=root).stdout.strip()  # noqa: E731
     dirty = git("status", "--porcelain", "--untracked-files=no", "--", "cppomdp_rl", "conf", "pyproject.toml")

@@ -2,6 +2,7 @@
 own learner settings, and a projection of each strategy's whole run from those rows."""
 
 import json
+from pathlib import Path
 
 from cppomdp_rl.bench.training import budget_config, main
 from cppomdp_rl.training.rounds import schedule
@@ -42,8 +43,6 @@ def test_sensor_learner_bench_runs_each_variant_on_the_same_batches(tmp_path):
 def test_committed_paper_bench_is_the_paper_budget_and_matches_docs():
     """experiments/bench/training_paper.json (docs/performance.md's Table II rows) was written by
     `--budget paper` with the budget's own learner settings, and performance.md quotes its rows."""
-    from pathlib import Path
-
     root = Path(__file__).resolve().parents[1]
     r = json.loads((root / "experiments/bench/training_paper.json").read_text())
     paper = budget_config("paper", "cjcc", "muling", "fp32")

@@ -97,6 +97,10 @@ def study_page(name: str, root: Path, page: Path) -> str:
         lines[-2] = lines[-2][:-len(" train min |")] + " Q gap mean | transmit preferred | train min |"
         lines[-1] += "---|---|"
     results = [json.loads(path.read_text()) for path in runs]
+    follows = [delivered_by_robot_block(r["evaluation"], path.parent) for path, r in zip(runs, results)]
+    if any(f is not None for f in follows):  # whether the delivered block follows the robot, where known
+        lines[-2] = lines[-2].replace(" most-sent block |", " most-sent block | robot's own block / information on it |")
+        lines[-1] += "---|"
     repeats = any("block_repeat_rate" in r["evaluation"] for r in results)
     if repeats:  # the centralized sender's repeats (cppomdp_rl/training/evaluation.py), where a run has them
         lines[-2] = lines[-2][:-len(" train min |")] + " block repeats | train min |"
@@ -110,7 +114,7 @@ def study_page(name: str, root: Path, page: Path) -> str:
     if common:
         lines.insert(4, f"Every run also has {cell(common)}.")
         lines.insert(5, "")
-    for path, r, diff in zip(runs, results, diffs):
+    for path, r, diff, follow in zip(runs, results, diffs, follows):
         exp, diff = r["experiment"], {k: v for k, v in diff.items() if k not in common}
         ev = r["evaluation"]
         episodes = "/".join(str(p["episodes"]) for p in r["phases"])
@@ -121,6 +125,7 @@ def study_page(name: str, root: Path, page: Path) -> str:
             f"{ev['n_step_p50']:.0f} [{ev['n_step_p5']:.0f}–{ev['n_step_p95']:.0f}] | {ev['n_step_mean']:.1f} | "
             f"{ev['success_rate']:.1%} | {ev['transmissions_per_comm_slot']:.2f} | "
             f"{ev['collisions_per_comm_slot']:.3f} | {most_sent(ev)} | "
+            + (follows_cell(follow) if any(f is not None for f in follows) else "")
             + (q_gap_cells(path.parent / "q_gap.json") if q_gap else "")
             + (f"{ev['block_repeat_rate']:.1%} | " if "block_repeat_rate" in ev else "— | " if repeats else "")
             + f"{r['train_wall_s'] / 60:.1f} |")
@@ -159,6 +164,23 @@ def most_sent(ev: dict) -> str:
         return "—"
     best = max(range(len(shares)), key=shares.__getitem__)
     return f"{best}: {shares[best] / sum(shares):.0%}"
+
+
+def delivered_by_robot_block(ev: dict, run_dir: Path) -> dict | None:
+    """The run's deliveries read by the robot's block: its evaluation's, or for a run evaluated before
+    the evaluation recorded them, experiments/delivered_blocks.py's replay of its test episodes."""
+    if "robot_block_share" in ev:
+        return ev
+    path = run_dir / "delivered_blocks.json"
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
+def follows_cell(d: dict | None) -> str:
+    """Share of the deliveries that were the robot's own block, and I(robot's block; delivered) / H(robot's block)."""
+    if d is None:
+        return "— | "
+    share, info = d["robot_block_share"], d["robot_block_information"]
+    return f"{'—' if share is None else f'{share:.0%}'} / {'—' if info is None else f'{info:.2f}'} | "
 
 
 def q_gap_cells(path: Path) -> str:

@@ -116,3 +116,15 @@ def dist(a, b) -> float:
 
 
 TASK_CHANNELS = [(t, c) for t in TASKS for c in CHANNELS]
+
+
+def experiment_script(name: str, module: str | None = None):
+    """experiments/<name>.py imported as a module: the scripts are files to run, not a package."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "experiments" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(module or name, path)
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    return script

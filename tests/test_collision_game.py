@@ -3,19 +3,15 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
-from pathlib import Path
 
 import pytest
 import torch
 
 from cppomdp_rl.envs.collision_game import CollisionGame, train_on_game
+from _helpers import experiment_script
 
-REPO = Path(__file__).resolve().parents[1]
-spec = importlib.util.spec_from_file_location("collision_game_study", REPO / "experiments" / "collision_game.py")
-study = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(study)
+study = experiment_script("collision_game", "collision_game_study")
 
 
 def test_rewards_on_hand_made_actions():

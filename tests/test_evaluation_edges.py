@@ -89,3 +89,40 @@ def test_block_repeat_rate_counts_a_block_sent_again_at_the_next_communication_s
     for channel, sender in (("distributed", "aloha"), ("oracle", "silent")):
         other = EnvConfig(task="debris", channel=channel)
         assert "block_repeat_rate" not in evaluate(other, "oracle", make_sender(sender, other), 8, 8, seed=3)
+
+
+def test_robot_block_share_reads_whether_the_delivered_block_follows_the_robot():
+    """CC sends the robot's own block: share 1, every delivery on the diagonal. A sender stuck on
+    block 4 has all its deliveries in column 4, diagonal only where the robot stood in block 4. RC
+    lands near 1/9. The delivered block's information on the robot's block is 1 for CC, 0 for the
+    stuck sender and about 0 for RC. The matrix's column sums are the delivered-block heatmap;
+    silent buoys deliver nothing, and both figures are then None."""
+    import math
+
+    import numpy as np
+    import torch
+
+    from cppomdp_rl.senders.base import BlockChooser
+
+    class Stuck(BlockChooser):
+        def choose(self, robot_obs, slot):
+            return torch.full((robot_obs.shape[0],), 4, dtype=torch.long, device=robot_obs.device)
+
+    cfg = EnvConfig(task="debris", channel="centralized")
+    cc = evaluate(cfg, "oracle", make_sender("closest", cfg), 60, 60, seed=3)
+    m = np.asarray(cc["heatmap_blocks_by_robot_block"])
+    assert cc["robot_block_share"] == 1.0 and np.allclose(m, np.diag(np.diag(m))) and m.sum() == pytest.approx(1)
+    assert cc["robot_block_information"] == pytest.approx(1.0)
+    stuck = evaluate(cfg, "oracle", Stuck(cfg), 60, 60, seed=3)
+    m = np.asarray(stuck["heatmap_blocks_by_robot_block"])
+    assert m[:, 4].sum() == pytest.approx(1) and stuck["robot_block_share"] == pytest.approx(m[4, 4])
+    assert 0 < stuck["robot_block_share"] < 0.5 and stuck["robot_block_information"] == pytest.approx(0.0, abs=1e-9)
+    rc = evaluate(cfg, "oracle", make_sender("random", cfg, seed=1), 300, 300, seed=3)
+    m = np.asarray(rc["heatmap_blocks_by_robot_block"])
+    assert np.allclose(m.sum(0), rc["heatmap_blocks"])
+    n = (rc["n_step_mean"] / cfg.K_p) * rc["episodes"]  # about the blocks sent (an upper bound)
+    assert abs(rc["robot_block_share"] - 1 / 9) < 3 * math.sqrt((1 / 9) * (8 / 9) / (0.6 * n))
+    assert 0 <= rc["robot_block_information"] < 0.05  # independent of the robot, up to the estimate's bias
+    djcc = EnvConfig(task="debris", channel="distributed")
+    silent = evaluate(djcc, "oracle", make_sender("silent", djcc), 8, 8, seed=3)
+    assert silent["robot_block_share"] is None and silent["robot_block_information"] is None

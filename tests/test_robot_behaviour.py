@@ -3,18 +3,14 @@ pushing up against the top edge; the oracle planner in its place never pushes an
 
 from __future__ import annotations
 
-import importlib.util
 import shutil
-from pathlib import Path
 
 import pytest
 
 from cppomdp_rl.training import checkpoint
+from _helpers import experiment_script
 
-SCRIPT = Path(__file__).resolve().parents[1] / "experiments" / "robot_behaviour.py"
-spec = importlib.util.spec_from_file_location("robot_behaviour", SCRIPT)
-robot_behaviour = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(robot_behaviour)
+robot_behaviour = experiment_script("robot_behaviour")
 
 
 def test_a_robot_that_always_pushes_up_is_counted_as_such(smoke_run, tmp_path):

@@ -3,18 +3,14 @@ where its Q(transmit) - Q(silent) gap is positive."""
 
 from __future__ import annotations
 
-import importlib.util
 import shutil
-from pathlib import Path
 
 import pytest
 
 from cppomdp_rl.training import checkpoint
+from _helpers import experiment_script
 
-SCRIPT = Path(__file__).resolve().parents[1] / "experiments" / "sender_q_gap.py"
-spec = importlib.util.spec_from_file_location("sender_q_gap", SCRIPT)
-sender_q_gap = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(sender_q_gap)
+sender_q_gap = experiment_script("sender_q_gap")
 
 
 def test_gap_sign_is_the_greedy_choice(smoke_run, tmp_path):

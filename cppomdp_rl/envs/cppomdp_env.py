@@ -147,10 +147,22 @@ class CPPOMDPEnv(EnvBase):
         N, C = self.cfg.N, self.cfg.C
         self.heat_visits = torch.zeros(N * N, dtype=torch.float64, device=self.device)
         self.heat_blocks = torch.zeros(C, dtype=torch.float64, device=self.device)
+        self.heat_by_robot_block = torch.zeros(C, C, dtype=torch.float64, device=self.device)
 
     def heatmaps(self) -> dict[str, torch.Tensor]:
-        """Robot-location counts [N, N] (row 0 = bottom) and delivered-block counts [C] so far."""
-        return {"visits": self.heat_visits.view(self.cfg.N, self.cfg.N).clone(), "blocks": self.heat_blocks.clone()}
+        """Robot-location counts [N, N] (row 0 = bottom), delivered-block counts [C] and the same
+        deliveries by the block the robot was in when the block was sent [C robot, C delivered]
+        so far: the diagonal is what CC would have sent, a spread row a sender that ignores the robot."""
+        return {"visits": self.heat_visits.view(self.cfg.N, self.cfg.N).clone(), "blocks": self.heat_blocks.clone(),
+                "blocks_by_robot_block": self.heat_by_robot_block.clone()}
+
+    def _count_deliveries(self, sent_from: torch.Tensor, block: torch.Tensor):
+        """Heatmap counts of this slot's deliveries `block` [B] (-1: none), sent while the robot was at
+        `sent_from` [B, 2] (the position in the senders' observation, before the move)."""
+        C, hit = self.cfg.C, block >= 0
+        self.heat_blocks += torch.bincount(block[hit], minlength=C)
+        robot_block = self.grid.block_of_cell[self.grid.cell_id(sent_from[hit])]
+        self.heat_by_robot_block += torch.bincount(robot_block * C + block[hit], minlength=C * C).view(C, C)
 
     @property
     def done(self) -> torch.Tensor:
@@ -372,6 +384,7 @@ class CPPOMDPEnv(EnvBase):
         cfg, grid = self.cfg, self.grid
         live = ~self.done
         comm = live & (self.k % cfg.K_p == 0)
+        sent_from = self.pos  # replaced, not written, by the move
 
         # 1. The move, against the map of slot k.
         attempted = self.pos + grid.moves[action]
@@ -430,7 +443,7 @@ class CPPOMDPEnv(EnvBase):
         self.truncated = self.truncated | (live & ~success & (self.k >= cfg.K))
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(grid.cell_id(self.pos[live]), minlength=cfg.N**2)
-            self.heat_blocks += torch.bincount(got_through[got_through >= 0], minlength=cfg.C)
+            self._count_deliveries(sent_from, got_through)
 
         return self._observe(reward[:, None], sensor_reward[..., None])
 
@@ -439,6 +452,7 @@ class CPPOMDPEnv(EnvBase):
         random numbers from `self.rng` as `_step` draws them; the actions are already checked."""
         cfg, a = self.cfg, self._fused_args()
         action, sensor_action = action.contiguous(), sensor_action.contiguous()
+        sent_from = self.pos.clone() if self.record_heatmaps else None  # the kernel moves the robot in place
         (reward, sensor_reward, self.k, self.terminated, self.truncated, self.ep_return, self.ep_tx, self.ep_coll,
          self.ep_deliv, self.obs, live, block) = self._kernels.fused_step(
             action, sensor_action, self.rng, self.scenario.drifter.cdf, self.pos, self.vessel, self.k,
@@ -449,7 +463,7 @@ class CPPOMDPEnv(EnvBase):
             cfg.retreat_penalty, cfg.sigma_schedule == "progress", cfg.rho, cfg.sigma, cfg.eta)
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[live]), minlength=cfg.N**2)
-            self.heat_blocks += torch.bincount(block[block >= 0], minlength=cfg.C)
+            self._count_deliveries(sent_from, block)
         return self._wrap(reward, sensor_reward)
 
     # ------------------------------------------------------------------ outputs

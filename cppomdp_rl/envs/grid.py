@@ -34,6 +34,7 @@ class Grid:
         b = N // blocks_per_side
         block_of_cell = (ys // b) * blocks_per_side + (xs // b)  # [N, N], row-major from bottom-left
         C = blocks_per_side**2
+        self.block_of_cell = block_of_cell.flatten()  # [N*N] cell id -> its block
         self.blocks = block_of_cell[None] == torch.arange(C, device=device)[:, None, None]  # [C, N, N]
         self.block_cells = self.blocks.flatten(1).nonzero()[:, 1].contiguous().view(C, b * b)  # [C, b*b] cell ids
         centres = torch.stack(

@@ -18,6 +18,20 @@ from ..envs import CPPOMDPEnv, EnvConfig
 PERCENTILES = (5, 25, 50, 75, 95)
 
 
+def block_information(by_robot: torch.Tensor) -> float | None:
+    """I(R; D) / H(R) of the deliveries' joint counts [robot's block R, delivered block D]: what the
+    delivered block says about where the robot is. 1 when D names R (CC), 0 when D ignores R (one
+    fixed buoy, a random block); None without deliveries or with the robot always in one block."""
+    from scipy.stats import entropy
+
+    p = by_robot.cpu().double().numpy()
+    h_r = entropy(p.sum(1))
+    if p.sum() == 0 or h_r <= 0:
+        return None
+    mutual = h_r + entropy(p.sum(0)) - entropy(p.ravel())
+    return float(np.clip(mutual / h_r, 0.0, 1.0))
+
+
 def summarize(n_step: np.ndarray, success: np.ndarray, tx: np.ndarray, coll: np.ndarray, K_p: int) -> dict:
     comm_slots = np.ceil(n_step / K_p).sum()
     out = {
@@ -115,5 +129,11 @@ def evaluate(
     heat = env.heatmaps()
     out["heatmap_visits"] = (heat["visits"] / heat["visits"].sum().clamp(min=1)).cpu().tolist()
     out["heatmap_blocks"] = (heat["blocks"] / heat["blocks"].sum().clamp(min=1)).cpu().tolist()
+    by_robot = heat["blocks_by_robot_block"]
+    out["heatmap_blocks_by_robot_block"] = (by_robot / by_robot.sum().clamp(min=1)).cpu().tolist()
+    # Share of the deliveries that were the block the robot was in when it was sent: 1 for CC,
+    # about 1/C for a sender that ignores the robot; None without deliveries.
+    out["robot_block_share"] = (by_robot.trace() / by_robot.sum()).item() if by_robot.sum() > 0 else None
+    out["robot_block_information"] = block_information(by_robot)
     out["n_step_all"] = arr["n_step"].astype(int).tolist()
     return out

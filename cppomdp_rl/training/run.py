@@ -24,6 +24,11 @@ CONFIG_FILE = "config.yaml"
 RESUME_OVERRIDES = ("threads", "progress")  # cannot change what a run computes: a resume may set them
 
 
+def evaluation_seed(seed: int) -> int:
+    """The seed of a run's test grids: they differ from every training chunk's (trainer.chunk_seed)."""
+    return (seed + 1_000_003) % (2**31)
+
+
 def load_run_config(run_dir: Path) -> TrainConfig:
     path = Path(run_dir) / CONFIG_FILE
     if not path.is_file():
@@ -111,7 +116,7 @@ def train_and_evaluate(cfg: TrainConfig, run_dir: Path, resume: bool) -> dict:
     save_policies(trainer, run_dir / "checkpoints" / "policy.pt")
 
     b = cfg.budget
-    eval_seed = (cfg.seed + 1_000_003) % (2**31)  # test grids differ from every training chunk
+    eval_seed = evaluation_seed(cfg.seed)
     robot = trainer.learners["robot"].greedy
     t1 = time.perf_counter()
     learned = evaluate(cfg.env, robot, trainer.final_sender(eval_seed), b.n_test, b.eval_envs, eval_seed, cfg.device,
@@ -170,7 +175,7 @@ def write_outputs(cfg: TrainConfig, trainer: Trainer, learned: dict, planner: di
         plt.close("all")
         from ..render import video
 
-        seed = (cfg.seed + 1_000_003) % (2**31)  # the test seed: one test episode on one grid
+        seed = evaluation_seed(cfg.seed)  # one test episode on one grid
         frames = video(cfg.env, trainer.learners["robot"].greedy, trainer.final_sender(seed), seed,
                        device=cfg.device, backend=cfg.env_backend)
         lg.experiment.add_video("eval/episode", frames, global_step=0, fps=4)  # a GIF (moviepy)

@@ -135,7 +135,7 @@ def team_table() -> str:
             runs.setdefault(team_variant(r["config"]), {}).setdefault(r["scenario"], []).append((d, r))
     lines = ["DJCC, laptop budget, by buoy learner: tx / collisions per comm slot (seed mean), N_step median "
              "[5th–95th], success (pooled; (k) seeds), train min; –: not trained. `+study=djcc_team`; "
-             "independent: `+study=reproduce`, `djcc_exploration` (2 000 test episodes). CJCC / CC: "
+             "independent: `reproduce`, `djcc_exploration` (2 000 test episodes). CJCC / CC: "
              + ", ".join(f"{task} {laptop_median(f'cjcc_{task}')} / {laptop_median(f'cc_{task}')}" for task in TASKS)
              + ".",
              "",

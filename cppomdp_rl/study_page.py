@@ -98,7 +98,8 @@ def study_page(name: str, root: Path, page: Path) -> str:
         lines[-1] += "---|---|"
     results = [json.loads(path.read_text()) for path in runs]
     follows = [delivered_by_robot_block(r["evaluation"], path.parent) for path, r in zip(runs, results)]
-    if any(f is not None for f in follows):  # whether the delivered block follows the robot, where known
+    show_follows = any(f is not None for f in follows)
+    if show_follows:  # whether the delivered block follows the robot, where known
         lines[-2] = lines[-2].replace(" most-sent block |", " most-sent block | robot's own block / information on it |")
         lines[-1] += "---|"
     repeats = any("block_repeat_rate" in r["evaluation"] for r in results)
@@ -125,7 +126,7 @@ def study_page(name: str, root: Path, page: Path) -> str:
             f"{ev['n_step_p50']:.0f} [{ev['n_step_p5']:.0f}–{ev['n_step_p95']:.0f}] | {ev['n_step_mean']:.1f} | "
             f"{ev['success_rate']:.1%} | {ev['transmissions_per_comm_slot']:.2f} | "
             f"{ev['collisions_per_comm_slot']:.3f} | {most_sent(ev)} | "
-            + (follows_cell(follow) if any(f is not None for f in follows) else "")
+            + (follows_cell(follow) if show_follows else "")
             + (q_gap_cells(path.parent / "q_gap.json") if q_gap else "")
             + (f"{ev['block_repeat_rate']:.1%} | " if "block_repeat_rate" in ev else "— | " if repeats else "")
             + f"{r['train_wall_s'] / 60:.1f} |")

@@ -8,9 +8,9 @@ run's evaluation), checks that every test episode's N_step equals the committed 
 and reads `robot_block_share`, the share of the deliveries that were the robot's own block (CC: 1,
 a sender that ignores the robot: about 1/9), `robot_block_information`, I(robot's block; delivered
 block) / H(robot's block) (CC: 1, one fixed buoy or a random block: 0), and the 9 x 9 matrix behind
-them (rows: the robot's block, columns: the delivered block). Runs trained since the evaluation records them have both in
-results.json already; this reads them for the runs committed before. docs/findings.md, "Do
-centralised training or counterfactual credit make the buoys coordinate?".
+them (rows: the robot's block, columns: the delivered block). Runs trained since the evaluation
+records them have them in results.json already; this reads them for the runs committed before.
+docs/findings.md, "Do centralised training or counterfactual credit make the buoys coordinate?".
 """
 
 from __future__ import annotations

@@ -130,10 +130,11 @@ def evaluate(
     out["heatmap_visits"] = (heat["visits"] / heat["visits"].sum().clamp(min=1)).cpu().tolist()
     out["heatmap_blocks"] = (heat["blocks"] / heat["blocks"].sum().clamp(min=1)).cpu().tolist()
     by_robot = heat["blocks_by_robot_block"]
-    out["heatmap_blocks_by_robot_block"] = (by_robot / by_robot.sum().clamp(min=1)).cpu().tolist()
+    delivered = by_robot.sum().item()
+    out["heatmap_blocks_by_robot_block"] = (by_robot / max(delivered, 1)).cpu().tolist()
     # Share of the deliveries that were the block the robot was in when it was sent: 1 for CC,
     # about 1/C for a sender that ignores the robot; None without deliveries.
-    out["robot_block_share"] = (by_robot.trace() / by_robot.sum()).item() if by_robot.sum() > 0 else None
+    out["robot_block_share"] = by_robot.trace().item() / delivered if delivered > 0 else None
     out["robot_block_information"] = block_information(by_robot)
     out["n_step_all"] = arr["n_step"].astype(int).tolist()
     return out

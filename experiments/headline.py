@@ -9,7 +9,9 @@ experiments/results/reproduce/*/ (budget=laptop), experiments/results/paper_budg
 (every column) and into README.md, between the `<!-- headline:start -->` and
 `<!-- headline:end -->` markers, the same table without the laptop column. Also the buoys' learners
 on DJCC at the laptop budget (team_table: experiments/results/djcc_team/, the independent baselines
-of reproduce/ and djcc_exploration/), between `<!-- team:start -->` and `<!-- team:end -->`. With
+of reproduce/ and djcc_exploration/), between `<!-- team:start -->` and `<!-- team:end -->`; and
+Table II's targets, each judged on the committed runs, between `<!-- targets:start -->` and
+`<!-- targets:end -->`. With
 --check it writes nothing and exits 1 if either file differs from what it would write.
 """
 
@@ -33,6 +35,7 @@ STRATEGIES = ("oc", "cjcc", "djcc", "cc", "rc")
 BELIEF_INFO = {"oc": "OC", "cc": "CC", "rc": "RC", "djcc": "DJCC round 1 (ALOHA)", "cjcc": "CJCC sender"}
 START, END = "<!-- headline:start -->", "<!-- headline:end -->"
 TEAM_START, TEAM_END = "<!-- team:start -->", "<!-- team:end -->"
+TARGETS_START, TARGETS_END = "<!-- targets:start -->", "<!-- targets:end -->"
 # Where the laptop-budget DJCC runs of each buoy learner live: (study, run-folder glob). The paper's
 # independent learners with uniform ε come from the reproduction; with ALOHA-weighted exploration
 # from djcc_exploration (debris, 2 000 test episodes each); VDN, QMIX and the difference credit from
@@ -52,15 +55,21 @@ def learned(runs: Path, setting: str) -> str:
     return learned_dirs(dirs) if dirs else "not trained yet"
 
 
-def learned_dirs(dirs: list[Path], seeds: str = ", {} seeds") -> str:
-    """'median [p5–p95], success' over the pooled test episodes of these runs, then `seeds` filled with
-    their count where there are several."""
+def pooled(dirs: list[Path]) -> tuple[float, float, float, float]:
+    """(p5, median, p95, success) over the pooled test episodes of these runs."""
     n = np.concatenate([np.load(d / "n_step_test.npy") for d in dirs]).astype(float)
     results = [json.loads((d / "results.json").read_text()) for d in dirs]
     w = [r["evaluation"]["episodes"] if "episodes" in r["evaluation"] else r["config"]["budget"]["n_test"]
          for r in results]
     success = sum(r["evaluation"]["success_rate"] * k for r, k in zip(results, w)) / sum(w)
     p5, p50, p95 = np.percentile(n, [5, 50, 95])
+    return p5, p50, p95, success
+
+
+def learned_dirs(dirs: list[Path], seeds: str = ", {} seeds") -> str:
+    """'median [p5–p95], success' over the pooled test episodes of these runs, then `seeds` filled with
+    their count where there are several."""
+    p5, p50, p95, success = pooled(dirs)
     return f"{p50:.0f} [{p5:.0f}–{p95:.0f}], {success:.1%}" + (seeds.format(len(dirs)) if len(dirs) > 1 else "")
 
 
@@ -84,8 +93,8 @@ def table(leave_out: tuple[str, ...] = ()) -> str:
     bp = json.loads((RESULTS / "belief_planner" / "results.json").read_text())["rows"]
     budgets = [b for b in BUDGETS if b[0] not in leave_out]
     lines = [
-        "N_step on the greedy test episodes: median [5th–95th percentile], success (episodes finished "
-        "before K = 100), seeds pooled. "
+        "N_step of the greedy test episodes: median [5th–95th percentile], success (finished before "
+        "K = 100), seeds pooled. "
         + "; ".join(f"{col[0].upper()}{col[1:]}: {cmd}" for col, _, cmd in budgets)
         + "; belief planner: `cppomdp_rl.evaluate -m +study=belief_planner`.",
         "",
@@ -100,6 +109,70 @@ def table(leave_out: tuple[str, ...] = ()) -> str:
             lines.append(f"| {task} | {s.upper()} | {PAPER_MEDIAN[(task, s)]} | " + " | ".join(cells)
                          + f" | {belief(bp, task, s)} |")
     return "\n".join(lines) + "\n"
+
+
+def kept_runs(study: str, setting: str) -> list[Path]:
+    return sorted(d for d in (RESULTS / study).glob(f"{setting}_s?") if (d / "results.json").is_file())
+
+
+def percent(values) -> str:
+    return " / ".join(f"{100 * v:.1f}" for v in values) + " %"
+
+
+def targets_table() -> str:
+    """Table II's targets (acceptance of the Table II study), each with what the committed runs
+    measure and whether it is met; a target is judged only once every setting it names is trained."""
+    stats = {(t, s): pooled(dirs) for t in TASKS for s in STRATEGIES if (dirs := kept_runs("paper_budget", f"{s}_{t}"))}
+    missing = [f"{s}_{t}" for t in TASKS for s in STRATEGIES if (t, s) not in stats]
+    if missing:
+        return f"Table II's targets: judged once every setting is trained ({', '.join(missing)} not yet).\n"
+    med = {k: v[1] for k, v in stats.items()}
+
+    def verdict(met: bool, missed: str = "**missed**") -> str:
+        return "met" if met else missed
+
+    oracle = np.median([json.loads((d / "results.json").read_text())["oracle_planner"]["n_step_p50"]
+                        for d in kept_runs("paper_budget", "oc_muling")])
+    rows = [("OC median: muling ≤ 22, debris ≤ 30", f"{med['muling', 'oc']:.0f} (oracle planner {oracle:.0f}), "
+             f"{med['debris', 'oc']:.0f}", "met" if med["muling", "oc"] <= 22 and med["debris", "oc"] <= 30 else
+             "**missed**: " + ", ".join(t for t, lim in (("muling", 22), ("debris", 30)) if med[t, "oc"] > lim))]
+    partial = ("cjcc", "djcc", "cc", "rc")
+    success = [stats["muling", s][3] for s in partial]
+    bp = json.loads((RESULTS / "belief_planner" / "results.json").read_text())["rows"]
+    planner = [r["success_rate"] for s in ("cc", "rc") for r in bp if r["task"] == "muling" and r["robot"] == "belief"
+               and r["drift_power"] == 2.0 and r["information"].startswith(BELIEF_INFO[s])]
+    short = [s.upper() for s, v in zip(partial, success) if v < 0.9]
+    rows.append(("muling success ≥ 90 %: CJCC / DJCC / CC / RC", percent(success)
+                 + (f" (belief planner on CC / RC: {percent(planner)})" if len(planner) == 2 else ""),
+                 verdict(not short, "**missed**: " + ", ".join(short))))
+    for task in TASKS:
+        chain = [med[task, s] for s in STRATEGIES]
+        holds = chain[0] <= chain[1] <= chain[2] < chain[3] < chain[4]
+        measured, missed = " / ".join(f"{m:.0f}" for m in chain), "**missed**"
+        team = kept_runs("djcc_team_paper", f"djcc_{task}_*")
+        if team:  # the same setting with centralised (QMIX + ALOHA) buoys
+            qmix = pooled(team)[1]
+            measured += f" (QMIX buoys: DJCC {qmix:.0f})"
+            if not holds and chain[1] <= qmix < chain[3]:
+                missed = "**missed**; met with QMIX buoys"
+        rows.append((f"{task}: OC ≤ CJCC ≤ DJCC < CC < RC", measured, verdict(holds, missed)))
+    minutes = {s: [json.loads((d / "results.json").read_text())["train_wall_s"] / 60
+                   for t in TASKS for d in kept_runs("paper_budget", f"{s}_{t}")] for s in STRATEGIES}
+    jcc, bench = minutes["cjcc"] + minutes["djcc"], minutes["oc"] + minutes["cc"] + minutes["rc"]
+    rows.append(("train ≤ 60 min a JCC setting, ≤ 8 min a benchmark",
+                 f"JCC {min(jcc):.0f}–{max(jcc):.0f}, benchmarks {min(bench):.0f}–{max(bench):.0f} min "
+                 "(one thread, two runs at a time)", verdict(max(jcc) <= 60 and max(bench) <= 8)))
+    hour = [d for d in sorted((RESULTS / "reproduce_hour").glob("*_s?")) if (d / "results.json").is_file()]
+    if hour:
+        core_min = sum(r["train_wall_s"] + r["eval_wall_s"] for r in
+                       (json.loads((d / "results.json").read_text()) for d in hour)) / 60
+        hour_success = [pooled(kept_runs("reproduce_hour", f"{s}_muling"))[3] for s in partial]
+        rows.append(("`make reproduce` ≤ 60 min, partial-info muling ≥ 50 % success",
+                     f"{core_min:.0f} core-min (2 cores); success ≤ {100 * max(hour_success):.1f} %", verdict(core_min / 2 <= 60 and min(hour_success) >= 0.5)))
+    lines = ["Table II's targets on the committed runs (medians OC / CJCC / DJCC / CC / RC); "
+             "what was tried: [findings](docs/findings.md#what-does-table-iis-budget-change), "
+             "[performance](docs/performance.md).", "", "| target | measured | |", "|---|---|---|"]
+    return "\n".join(lines + [f"| {t} | {m} | {v} |" for t, m, v in rows]) + "\n"
 
 
 TEAM_ORDER = ("independent", "VDN", "QMIX", "difference")
@@ -133,8 +206,8 @@ def team_table() -> str:
             if r["strategy"] != "djcc" or r["config"]["budget"]["name"] != "laptop":
                 continue
             runs.setdefault(team_variant(r["config"]), {}).setdefault(r["scenario"], []).append((d, r))
-    lines = ["DJCC, laptop budget, by buoy learner: tx / collisions per comm slot (seed mean), N_step median "
-             "[5th–95th], success (pooled; (k) seeds), train min; –: not trained. `+study=djcc_team`; "
+    lines = ["DJCC at the laptop budget by buoy learner: tx / collisions per comm slot (seed mean), N_step "
+             "median [5th–95th], success (pooled; (k) seeds), train min. `+study=djcc_team`; "
              "independent: `reproduce`, `djcc_exploration` (2 000 test episodes). CJCC / CC: "
              + ", ".join(f"{task} {laptop_median(f'cjcc_{task}')} / {laptop_median(f'cc_{task}')}" for task in TASKS)
              + ".",
@@ -173,10 +246,12 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     page = ROOT / "docs" / "results" / "headline.md"
     readme = ROOT / "README.md"
-    team = team_table()
-    want = {page: "# Headline results\n\n" + table() + "\n## The buoys' learners on DJCC\n\n" + team,
-            readme: spliced(spliced(readme.read_text(), table(leave_out=README_LEAVES_OUT)), team,
-                            TEAM_START, TEAM_END)}
+    team, targets = team_table(), targets_table()
+    text = spliced(readme.read_text(), table(leave_out=README_LEAVES_OUT))
+    text = spliced(spliced(text, targets, TARGETS_START, TARGETS_END), team, TEAM_START, TEAM_END)
+    want = {page: "# Headline results\n\n" + table() + "\n## Table II's targets\n\n"
+            + targets.replace("](docs/", "](../") + "\n## The buoys' learners on DJCC\n\n" + team,
+            readme: text}
     stale = [p for p, text in want.items() if not p.is_file() or p.read_text() != text]
     if a.check:
         for p in stale:

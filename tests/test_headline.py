@@ -78,3 +78,60 @@ def test_team_table_groups_runs_by_variant_and_task(tmp_path, monkeypatch):
     assert rows[0].startswith("| independent | ε uniform | 0.00 / 0.000 | 40 [40–40], 50.0% | – | – |"), rows
     assert rows[1].startswith("| QMIX | ALOHA | 0.30 / 0.000 | 25 [20–30], 50.0% (2) | – | – | 10 |"), rows
     assert len(rows) == 2
+
+
+def fake_paper_run(root: Path, study: str, name: str, median: int, success: float, minutes: float = 30.0) -> None:
+    d = root / study / name
+    d.mkdir(parents=True)
+    np.save(d / "n_step_test.npy", np.full(20, median, dtype=np.int16))
+    (d / "results.json").write_text(json.dumps({
+        "train_wall_s": 60.0 * minutes, "eval_wall_s": 60.0, "oracle_planner": {"n_step_p50": median - 1},
+        "evaluation": {"episodes": 20, "success_rate": success}}))
+
+
+def targets_rows(tmp_path) -> dict[str, tuple[str, str]]:
+    (tmp_path / "belief_planner").mkdir(exist_ok=True)
+    (tmp_path / "belief_planner" / "results.json").write_text(json.dumps({"rows": [
+        {"task": "muling", "robot": "belief", "drift_power": 2.0, "information": info, "success_rate": 0.5}
+        for info in ("CC", "RC")]}))
+    rows = [r.split(" | ") for r in headline.targets_table().splitlines() if r.startswith("| ") and "---" not in r]
+    return {r[0].lstrip("| "): (r[1], r[2].rstrip(" |")) for r in rows[1:]}
+
+
+def test_targets_are_judged_on_the_committed_runs(tmp_path, monkeypatch):
+    monkeypatch.setattr(headline, "RESULTS", tmp_path)
+    medians = {"debris": dict(oc=30, cjcc=32, djcc=40, cc=36, rc=42),  # DJCC > CC: the order breaks
+               "muling": dict(oc=21, cjcc=26, djcc=30, cc=32, rc=39)}
+    for task, by in medians.items():
+        for s, m in by.items():
+            fake_paper_run(tmp_path, "paper_budget", f"{s}_{task}_s0", m, 0.8 if (s, task) == ("cc", "muling") else 0.95,
+                           minutes=50.0 if s in ("cjcc", "djcc") else 5.0)
+    rows = targets_rows(tmp_path)
+    assert rows["OC median: muling ≤ 22, debris ≤ 30"] == ("21 (oracle planner 20), 30", "met")
+    assert rows["muling success ≥ 90 %: CJCC / DJCC / CC / RC"][1] == "**missed**: CC"
+    assert "(belief planner on CC / RC: 50.0 / 50.0 %)" in rows["muling success ≥ 90 %: CJCC / DJCC / CC / RC"][0]
+    assert rows["debris: OC ≤ CJCC ≤ DJCC < CC < RC"] == ("30 / 32 / 40 / 36 / 42", "**missed**")
+    assert rows["muling: OC ≤ CJCC ≤ DJCC < CC < RC"] == ("21 / 26 / 30 / 32 / 39", "met")
+    assert rows["train ≤ 60 min a JCC setting, ≤ 8 min a benchmark"][1] == "met"
+    assert not any(k.startswith("`make reproduce`") for k in rows)  # no hour-budget runs: not judged
+    # the same setting with QMIX buoys below CC mends the debris order; a 61-minute JCC run misses the time
+    fake_paper_run(tmp_path, "djcc_team_paper", "djcc_debris_qmix_window_aloha_s0", 34, 0.97)
+    fake_paper_run(tmp_path, "paper_budget", "cjcc_muling_s1", 26, 0.95, minutes=61.0)
+    fake_paper_run(tmp_path, "reproduce_hour", "cjcc_muling_s0", 100, 0.1, minutes=5.0)
+    for s in ("djcc", "cc", "rc"):
+        fake_paper_run(tmp_path, "reproduce_hour", f"{s}_muling_s0", 100, 0.6, minutes=5.0)
+    rows = targets_rows(tmp_path)
+    assert rows["debris: OC ≤ CJCC ≤ DJCC < CC < RC"] == ("30 / 32 / 40 / 36 / 42 (QMIX buoys: DJCC 34)",
+                                                          "**missed**; met with QMIX buoys")
+    assert rows["train ≤ 60 min a JCC setting, ≤ 8 min a benchmark"] == (
+        "JCC 50–61, benchmarks 5–5 min (one thread, two runs at a time)", "**missed**")
+    hour = rows["`make reproduce` ≤ 60 min, partial-info muling ≥ 50 % success"]
+    assert hour == ("24 core-min (2 cores); success ≤ 60.0 %", "**missed**"), hour  # in time; CJCC's 10 % misses
+
+
+def test_targets_wait_for_every_setting(tmp_path, monkeypatch):
+    monkeypatch.setattr(headline, "RESULTS", tmp_path)
+    fake_paper_run(tmp_path, "paper_budget", "oc_muling_s0", 21, 1.0)
+    (tmp_path / "paper_budget" / "cc_muling_s0").mkdir()  # a run without results.json is not trained
+    text = headline.targets_table()
+    assert "judged once every setting is trained" in text and "cc_muling" in text and "oc_muling" not in text

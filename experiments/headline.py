@@ -168,7 +168,8 @@ def targets_table() -> str:
                        (json.loads((d / "results.json").read_text()) for d in hour)) / 60
         hour_success = [pooled(kept_runs("reproduce_hour", f"{s}_muling"))[3] for s in partial]
         rows.append(("`make reproduce` ≤ 60 min, partial-info muling ≥ 50 % success",
-                     f"{core_min:.0f} core-min (2 cores); success ≤ {100 * max(hour_success):.1f} %", verdict(core_min / 2 <= 60 and min(hour_success) >= 0.5)))
+                     f"{core_min:.0f} core-min (2 cores); success ≤ {100 * max(hour_success):.1f} %",
+                     verdict(core_min / 2 <= 60 and min(hour_success) >= 0.5)))
     lines = ["Table II's targets on the committed runs (medians OC / CJCC / DJCC / CC / RC); "
              "what was tried: [findings](docs/findings.md#what-does-table-iis-budget-change), "
              "[performance](docs/performance.md).", "", "| target | measured | |", "|---|---|---|"]
@@ -176,6 +177,7 @@ def targets_table() -> str:
 
 
 TEAM_ORDER = ("independent", "VDN", "QMIX", "difference")
+TEAM_SEEDS = 3  # the study's seeds per variant; a cell with another count says how many
 
 
 def team_variant(config: dict) -> tuple[str, str]:
@@ -206,8 +208,8 @@ def team_table() -> str:
             if r["strategy"] != "djcc" or r["config"]["budget"]["name"] != "laptop":
                 continue
             runs.setdefault(team_variant(r["config"]), {}).setdefault(r["scenario"], []).append((d, r))
-    lines = ["DJCC at the laptop budget by buoy learner: tx / collisions per comm slot (seed mean), N_step "
-             "median [5th–95th], success (pooled; (k) seeds), train min. `+study=djcc_team`; "
+    lines = [f"DJCC, laptop budget, by buoy learner, {TEAM_SEEDS} seeds ((k): k): tx / collisions per comm slot "
+             "(mean), N_step median [5th–95th], success (pooled), train min. `+study=djcc_team`; "
              "independent: `reproduce`, `djcc_exploration` (2 000 test episodes). CJCC / CC: "
              + ", ".join(f"{task} {laptop_median(f'cjcc_{task}')} / {laptop_median(f'cc_{task}')}" for task in TASKS)
              + ".",
@@ -227,7 +229,8 @@ def team_table() -> str:
             tx = np.mean([r["evaluation"]["transmissions_per_comm_slot"] for r in ev])
             coll = np.mean([r["evaluation"]["collisions_per_comm_slot"] for r in ev])
             minutes += [r["train_wall_s"] / 60 for r in ev]
-            cells += [f"{tx:.2f} / {coll:.3f}", learned_dirs(dirs, seeds=" ({})")]
+            cell = learned_dirs(dirs, seeds="")
+            cells += [f"{tx:.2f} / {coll:.3f}", cell + (f" ({len(dirs)})" if len(dirs) != TEAM_SEEDS else "")]
         lines.append("| " + " | ".join(variant) + " | " + " | ".join(cells) + f" | {np.mean(minutes):.0f} |")
     return "\n".join(lines) + "\n"
 

@@ -75,8 +75,11 @@ def test_team_table_groups_runs_by_variant_and_task(tmp_path, monkeypatch):
     fake_djcc_run(tmp_path, "djcc_team", "djcc_muling_qmix_s0", "muling", qmix, [50] * 10, 0.1,
                   budget="paper")  # another budget: left out
     rows = [r for r in headline.team_table().splitlines() if r.startswith("| ") and "---" not in r][1:]
-    assert rows[0].startswith("| independent | ε uniform | 0.00 / 0.000 | 40 [40–40], 50.0% | – | – |"), rows
+    assert rows[0].startswith("| independent | ε uniform | 0.00 / 0.000 | 40 [40–40], 50.0% (1) | – | – |"), rows
     assert rows[1].startswith("| QMIX | ALOHA | 0.30 / 0.000 | 25 [20–30], 50.0% (2) | – | – | 10 |"), rows
+    fake_djcc_run(tmp_path, "djcc_team", "djcc_debris_qmix_s2", "debris", qmix, [30] * 10, 0.4)
+    rows = [r for r in headline.team_table().splitlines() if r.startswith("| ") and "---" not in r][1:]
+    assert "| 30 [20–30], 50.0% | – |" in rows[1], rows  # the study's seed count goes without saying
     assert len(rows) == 2
 
 

@@ -119,6 +119,11 @@ def percent(values) -> str:
     return " / ".join(f"{100 * v:.1f}" for v in values) + " %"
 
 
+def paper_order(oc, cjcc, djcc, cc, rc) -> bool:
+    """The paper's ordering of medians, OC ≤ CJCC ≤ DJCC < CC < RC."""
+    return oc <= cjcc <= djcc < cc < rc
+
+
 def targets_table() -> str:
     """Table II's targets (acceptance of the Table II study), each with what the committed runs
     measure and whether it is met; a target is judged only once every setting it names is trained."""
@@ -147,13 +152,13 @@ def targets_table() -> str:
                  verdict(not short, "**missed**: " + ", ".join(short))))
     for task in TASKS:
         chain = [med[task, s] for s in STRATEGIES]
-        holds = chain[0] <= chain[1] <= chain[2] < chain[3] < chain[4]
+        holds = paper_order(*chain)
         measured, missed = " / ".join(f"{m:.0f}" for m in chain), "**missed**"
         team = kept_runs("djcc_team_paper", f"djcc_{task}_*")
-        if team:  # the same setting with centralised (QMIX + ALOHA) buoys
+        if team:  # the same setting with centralised (QMIX + ALOHA) buoys in DJCC's place
             qmix = pooled(team)[1]
             measured += f" (QMIX buoys: DJCC {qmix:.0f})"
-            if not holds and chain[1] <= qmix < chain[3]:
+            if not holds and paper_order(*chain[:2], qmix, *chain[3:]):
                 missed = "**missed**; met with QMIX buoys"
         rows.append((f"{task}: OC ≤ CJCC ≤ DJCC < CC < RC", measured, verdict(holds, missed)))
     minutes = {s: [json.loads((d / "results.json").read_text())["train_wall_s"] / 60
@@ -163,7 +168,7 @@ def targets_table() -> str:
                  f"JCC {min(jcc):.0f}–{max(jcc):.0f}, benchmarks {min(bench):.0f}–{max(bench):.0f} min "
                  "(one thread, two runs at a time)", verdict(max(jcc) <= 60 and max(bench) <= 8)))
     hour = [d for d in sorted((RESULTS / "reproduce_hour").glob("*_s?")) if (d / "results.json").is_file()]
-    if hour:
+    if all(kept_runs("reproduce_hour", f"{s}_muling") for s in partial):
         core_min = sum(r["train_wall_s"] + r["eval_wall_s"] for r in
                        (json.loads((d / "results.json").read_text()) for d in hour)) / 60
         hour_success = [pooled(kept_runs("reproduce_hour", f"{s}_muling"))[3] for s in partial]

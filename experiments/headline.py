@@ -49,16 +49,25 @@ BUDGETS = (("hour budget", "reproduce_hour", "`make reproduce`"),
 README_LEAVES_OUT = ("laptop budget",)  # README's table: within its size; docs/results/headline.md has all
 
 
+def kept_runs(runs: Path, setting: str) -> list[Path]:
+    """Every seed's folder of `setting` in a study's results that holds a finished run."""
+    return sorted(d for d in runs.glob(f"{setting}_s*") if (d / "results.json").is_file())
+
+
+def result(run: Path) -> dict:
+    return json.loads((run / "results.json").read_text())
+
+
 def learned(runs: Path, setting: str) -> str:
     """'median [p5–p95], success' over the pooled test episodes of every seed of `setting`."""
-    dirs = sorted(d for d in runs.glob(f"{setting}_s*") if (d / "results.json").is_file())
+    dirs = kept_runs(runs, setting)
     return learned_dirs(dirs) if dirs else "not trained yet"
 
 
 def pooled(dirs: list[Path]) -> tuple[float, float, float, float]:
     """(p5, median, p95, success) over the pooled test episodes of these runs."""
     n = np.concatenate([np.load(d / "n_step_test.npy") for d in dirs]).astype(float)
-    results = [json.loads((d / "results.json").read_text()) for d in dirs]
+    results = [result(d) for d in dirs]
     w = [r["evaluation"]["episodes"] if "episodes" in r["evaluation"] else r["config"]["budget"]["n_test"]
          for r in results]
     success = sum(r["evaluation"]["success_rate"] * k for r, k in zip(results, w)) / sum(w)
@@ -111,10 +120,6 @@ def table(leave_out: tuple[str, ...] = ()) -> str:
     return "\n".join(lines) + "\n"
 
 
-def kept_runs(study: str, setting: str) -> list[Path]:
-    return sorted(d for d in (RESULTS / study).glob(f"{setting}_s?") if (d / "results.json").is_file())
-
-
 def percent(values) -> str:
     return " / ".join(f"{100 * v:.1f}" for v in values) + " %"
 
@@ -127,7 +132,8 @@ def paper_order(oc, cjcc, djcc, cc, rc) -> bool:
 def targets_table() -> str:
     """Table II's targets (acceptance of the Table II study), each with what the committed runs
     measure and whether it is met; a target is judged only once every setting it names is trained."""
-    stats = {(t, s): pooled(dirs) for t in TASKS for s in STRATEGIES if (dirs := kept_runs("paper_budget", f"{s}_{t}"))}
+    paper, hour = RESULTS / "paper_budget", RESULTS / "reproduce_hour"
+    stats = {(t, s): pooled(dirs) for t in TASKS for s in STRATEGIES if (dirs := kept_runs(paper, f"{s}_{t}"))}
     missing = [f"{s}_{t}" for t in TASKS for s in STRATEGIES if (t, s) not in stats]
     if missing:
         return f"Table II's targets: judged once every setting is trained ({', '.join(missing)} not yet).\n"
@@ -136,8 +142,7 @@ def targets_table() -> str:
     def verdict(met: bool, missed: str = "**missed**") -> str:
         return "met" if met else missed
 
-    oracle = np.median([json.loads((d / "results.json").read_text())["oracle_planner"]["n_step_p50"]
-                        for d in kept_runs("paper_budget", "oc_muling")])
+    oracle = np.median([result(d)["oracle_planner"]["n_step_p50"] for d in kept_runs(paper, "oc_muling")])
     rows = [("OC median: muling ≤ 22, debris ≤ 30", f"{med['muling', 'oc']:.0f} (oracle planner {oracle:.0f}), "
              f"{med['debris', 'oc']:.0f}", "met" if med["muling", "oc"] <= 22 and med["debris", "oc"] <= 30 else
              "**missed**: " + ", ".join(t for t, lim in (("muling", 22), ("debris", 30)) if med[t, "oc"] > lim))]
@@ -154,24 +159,22 @@ def targets_table() -> str:
         chain = [med[task, s] for s in STRATEGIES]
         holds = paper_order(*chain)
         measured, missed = " / ".join(f"{m:.0f}" for m in chain), "**missed**"
-        team = kept_runs("djcc_team_paper", f"djcc_{task}_*")
+        team = kept_runs(RESULTS / "djcc_team_paper", f"djcc_{task}_*")
         if team:  # the same setting with centralised (QMIX + ALOHA) buoys in DJCC's place
             qmix = pooled(team)[1]
             measured += f" (QMIX buoys: DJCC {qmix:.0f})"
             if not holds and paper_order(*chain[:2], qmix, *chain[3:]):
                 missed = "**missed**; met with QMIX buoys"
         rows.append((f"{task}: OC ≤ CJCC ≤ DJCC < CC < RC", measured, verdict(holds, missed)))
-    minutes = {s: [json.loads((d / "results.json").read_text())["train_wall_s"] / 60
-                   for t in TASKS for d in kept_runs("paper_budget", f"{s}_{t}")] for s in STRATEGIES}
+    minutes = {s: [result(d)["train_wall_s"] / 60 for t in TASKS for d in kept_runs(paper, f"{s}_{t}")]
+               for s in STRATEGIES}
     jcc, bench = minutes["cjcc"] + minutes["djcc"], minutes["oc"] + minutes["cc"] + minutes["rc"]
     rows.append(("train ≤ 60 min a JCC setting, ≤ 8 min a benchmark",
                  f"JCC {min(jcc):.0f}–{max(jcc):.0f}, benchmarks {min(bench):.0f}–{max(bench):.0f} min "
                  "(one thread, two runs at a time)", verdict(max(jcc) <= 60 and max(bench) <= 8)))
-    hour = [d for d in sorted((RESULTS / "reproduce_hour").glob("*_s?")) if (d / "results.json").is_file()]
-    if all(kept_runs("reproduce_hour", f"{s}_muling") for s in partial):
-        core_min = sum(r["train_wall_s"] + r["eval_wall_s"] for r in
-                       (json.loads((d / "results.json").read_text()) for d in hour)) / 60
-        hour_success = [pooled(kept_runs("reproduce_hour", f"{s}_muling"))[3] for s in partial]
+    if all(kept_runs(hour, f"{s}_muling") for s in partial):
+        core_min = sum(r["train_wall_s"] + r["eval_wall_s"] for r in map(result, kept_runs(hour, "*"))) / 60
+        hour_success = [pooled(kept_runs(hour, f"{s}_muling"))[3] for s in partial]
         rows.append(("`make reproduce` ≤ 60 min, partial-info muling ≥ 50 % success",
                      f"{core_min:.0f} core-min (2 cores); success ≤ {100 * max(hour_success):.1f} %",
                      verdict(core_min / 2 <= 60 and min(hour_success) >= 0.5)))
@@ -209,7 +212,7 @@ def team_table() -> str:
         for d in sorted((RESULTS / study).glob(pattern)):
             if not (d / "results.json").is_file():
                 continue
-            r = json.loads((d / "results.json").read_text())
+            r = result(d)
             if r["strategy"] != "djcc" or r["config"]["budget"]["name"] != "laptop":
                 continue
             runs.setdefault(team_variant(r["config"]), {}).setdefault(r["scenario"], []).append((d, r))

@@ -151,10 +151,13 @@ def targets_table() -> str:
     bp = json.loads((RESULTS / "belief_planner" / "results.json").read_text())["rows"]
     planner = [r["success_rate"] for s in ("cc", "rc") for r in bp if r["task"] == "muling" and r["robot"] == "belief"
                and r["drift_power"] == 2.0 and r["information"].startswith(BELIEF_INFO[s])]
+    # the same benchmarks with the count of targets left in the robot's observation (a departure)
+    counted = [kept_runs(RESULTS / "paper_targets_left", f"{s}_muling") for s in ("cc", "rc")]
+    besides = ([f"belief planner on CC / RC: {percent(planner)}"] if len(planner) == 2 else []) + (
+        [f"with the count of targets left: {percent(pooled(d)[3] for d in counted)}"] if all(counted) else [])
     short = [s.upper() for s, v in zip(partial, success) if v < 0.9]
     rows.append(("muling success ≥ 90 %: CJCC / DJCC / CC / RC", percent(success)
-                 + (f" (belief planner on CC / RC: {percent(planner)})" if len(planner) == 2 else ""),
-                 verdict(not short, "**missed**: " + ", ".join(short))))
+                 + (f" ({'; '.join(besides)})" if besides else ""), verdict(not short, "**missed**: " + ", ".join(short))))
     for task in TASKS:
         chain = [med[task, s] for s in STRATEGIES]
         holds = paper_order(*chain)

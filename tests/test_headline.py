@@ -113,6 +113,12 @@ def test_targets_are_judged_on_the_committed_runs(tmp_path, monkeypatch):
     assert rows["OC median: muling ≤ 22, debris ≤ 30"] == ("21 (oracle planner 20), 30", "met")
     assert rows["muling success ≥ 90 %: CJCC / DJCC / CC / RC"][1] == "**missed**: CC"
     assert "(belief planner on CC / RC: 50.0 / 50.0 %)" in rows["muling success ≥ 90 %: CJCC / DJCC / CC / RC"][0]
+    fake_paper_run(tmp_path, "paper_targets_left", "cc_muling_s0", 30, 0.92)  # the counted CC, RC not yet
+    assert "count" not in targets_rows(tmp_path)["muling success ≥ 90 %: CJCC / DJCC / CC / RC"][0]
+    fake_paper_run(tmp_path, "paper_targets_left", "rc_muling_s0", 35, 0.85)
+    measured, judged = targets_rows(tmp_path)["muling success ≥ 90 %: CJCC / DJCC / CC / RC"]
+    assert measured.endswith("(belief planner on CC / RC: 50.0 / 50.0 %; with the count of targets left: 92.0 / 85.0 %)")
+    assert judged == "**missed**: CC"  # judged on the specification's observation, not the counted runs
     assert rows["debris: OC ≤ CJCC ≤ DJCC < CC < RC"] == ("30 / 32 / 40 / 36 / 42", "**missed**")
     assert rows["muling: OC ≤ CJCC ≤ DJCC < CC < RC"] == ("21 / 26 / 30 / 32 / 39", "met")
     assert rows["train ≤ 60 min a JCC setting, ≤ 8 min a benchmark"][1] == "met"

@@ -2,8 +2,8 @@
 # CC and RC muling at Table II's budget (conf/budget/paper.yaml) with the count of targets left in
 # the robot's observation (env.targets_left_in_obs=true: 1 + targets left written into the vessel's
 # cell; a departure from the specification's observation, off by default). Against the
-# paper_budget study's cc_muling_s0 / rc_muling_s0, which lack the count: does it close the gap to
-# the paper's partial-information success? About an hour on one core each, e.g.
+# paper_budget study's cc_muling / rc_muling runs of the same seeds, which lack the count: does it
+# close the gap to the paper's partial-information success? 16-22 min on one core each, e.g.
 #   python -m cppomdp_rl -m +study=paper_targets_left study.runs_dir=$HOME/runs
 # Results: experiments/results/paper_targets_left/ and docs/results/paper_targets_left.md.
 defaults:
@@ -18,4 +18,4 @@ hydra:
   sweeper:
     params:
       +study/reproduce: cc_muling,rc_muling
-      seed: 0
+      seed: 0,1

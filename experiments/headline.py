@@ -157,7 +157,8 @@ def targets_table() -> str:
         [f"with the count of targets left: {percent(pooled(d)[3] for d in counted)}"] if all(counted) else [])
     short = [s.upper() for s, v in zip(partial, success) if v < 0.9]
     rows.append(("muling success ≥ 90 %: CJCC / DJCC / CC / RC", percent(success)
-                 + (f" ({'; '.join(besides)})" if besides else ""), verdict(not short, "**missed**: " + ", ".join(short))))
+                 + (f" ({'; '.join(besides)})" if besides else ""),
+                 verdict(not short, "**missed**: " + ", ".join(short))))
     for task in TASKS:
         chain = [med[task, s] for s in STRATEGIES]
         holds = paper_order(*chain)

@@ -36,12 +36,11 @@ BELIEF_INFO = {"oc": "OC", "cc": "CC", "rc": "RC", "djcc": "DJCC round 1 (ALOHA)
 START, END = "<!-- headline:start -->", "<!-- headline:end -->"
 TEAM_START, TEAM_END = "<!-- team:start -->", "<!-- team:end -->"
 TARGETS_START, TARGETS_END = "<!-- targets:start -->", "<!-- targets:end -->"
-# Where the laptop-budget DJCC runs of each buoy learner live: (study, run-folder glob). The paper's
+# Where the laptop-budget DJCC runs of each buoy learner live: (study, setting glob for kept_runs). The paper's
 # independent learners with uniform ε come from the reproduction; with ALOHA-weighted exploration
 # from djcc_exploration (debris, 2 000 test episodes each); VDN, QMIX and the difference credit from
 # djcc_team.
-TEAM_SOURCES = (("reproduce", "djcc_*_s?"), ("djcc_exploration", "aloha_explore_eps0.2-0.01_s?"),
-                ("djcc_team", "djcc_*_s?"))
+TEAM_SOURCES = (("reproduce", "djcc_*"), ("djcc_exploration", "aloha_explore_eps0.2-0.01"), ("djcc_team", "djcc_*"))
 # (column, the study whose kept runs fill it, the command that trains them)
 BUDGETS = (("hour budget", "reproduce_hour", "`make reproduce`"),
            ("laptop budget", "reproduce", "`+study=reproduce`"),
@@ -176,9 +175,10 @@ def targets_table() -> str:
     rows.append(("train ≤ 60 min a JCC setting, ≤ 8 min a benchmark",
                  f"JCC {min(jcc):.0f}–{max(jcc):.0f}, benchmarks {min(bench):.0f}–{max(bench):.0f} min "
                  "(one thread, two runs at a time)", verdict(max(jcc) <= 60 and max(bench) <= 8)))
-    if all(kept_runs(hour, f"{s}_muling") for s in partial):
+    hour_muling = [kept_runs(hour, f"{s}_muling") for s in partial]
+    if all(hour_muling):
         core_min = sum(r["train_wall_s"] + r["eval_wall_s"] for r in map(result, kept_runs(hour, "*"))) / 60
-        hour_success = [pooled(kept_runs(hour, f"{s}_muling"))[3] for s in partial]
+        hour_success = [pooled(d)[3] for d in hour_muling]
         rows.append(("`make reproduce` ≤ 60 min, partial-info muling ≥ 50 % success",
                      f"{core_min:.0f} core-min (2 cores); success ≤ {100 * max(hour_success):.1f} %",
                      verdict(core_min / 2 <= 60 and min(hour_success) >= 0.5)))
@@ -212,10 +212,8 @@ def team_table() -> str:
     collisions per communication slot (mean over seeds), pooled N_step median [5th–95th], success;
     the caption gives CJCC's and CC's medians at the same budget, the issue's yardsticks."""
     runs: dict[tuple, dict[str, list[tuple[Path, dict]]]] = {}  # variant -> task -> (run, results)
-    for study, pattern in TEAM_SOURCES:
-        for d in sorted((RESULTS / study).glob(pattern)):
-            if not (d / "results.json").is_file():
-                continue
+    for study, setting in TEAM_SOURCES:
+        for d in kept_runs(RESULTS / study, setting):
             r = result(d)
             if r["strategy"] != "djcc" or r["config"]["budget"]["name"] != "laptop":
                 continue

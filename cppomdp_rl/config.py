@@ -91,8 +91,13 @@ class TrainConfig:
     # The simulator's step: "fused" (C++ loops, CPU only), "torch" (tensor ops, any device) or
     # "auto" (fused on the CPU when it builds). The same trajectories either way, bit for bit.
     env_backend: str = "auto"
-    # The Q-networks' arithmetic: "fp32", or "bf16" (autocast; parameters and optimizer stay fp32).
+    # The Q-networks' arithmetic: "fp32", "bf16" (autocast; parameters and optimizer stay fp32), or
+    # "auto": bf16 where the device has native bf16 (machine.native_bf16), else fp32; a run resolves
+    # it before it writes config.yaml, so a resume elsewhere keeps the arithmetic it started with.
     precision: str = "fp32"
+    # torch.compile the Q-networks (inductor): the same parameters and state dicts, fused kernels
+    # (docs/performance.md); the first batches of a process pay the compilation.
+    compile: bool = False
 
 
 def register_configs() -> None:
@@ -159,7 +164,8 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     need(isinstance(cfg.seed, int) and 0 <= cfg.seed <= MAX_SEED, "seed", cfg.seed, "an integer in [0, 2**63-1]")
     check_device(cfg.device)
     need(cfg.threads >= 0, "threads", cfg.threads, ">= 0")
-    need(cfg.precision in PRECISIONS, "precision", cfg.precision, f"one of {PRECISIONS}")
+    need(cfg.precision in (*PRECISIONS, "auto"), "precision", cfg.precision, f"one of {(*PRECISIONS, 'auto')}")
+    need(isinstance(cfg.compile, bool), "compile", cfg.compile, "true or false")
     need(cfg.env_backend in BACKENDS, "env_backend", cfg.env_backend, f"one of {BACKENDS}")
     return cfg
 

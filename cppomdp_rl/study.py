@@ -37,7 +37,7 @@ from pathlib import Path
 from typing import Any, Optional
 
 from .config import TrainConfig
-from .machine import cpu_name
+from .machine import cpu_name, resolve_precision
 from .report import flatten
 
 # Keys that do not change what a run computes or where it is kept in the comparison with a finished run.
@@ -61,8 +61,11 @@ def differences(recorded: dict, wanted: dict) -> dict:
     for key, value in sorted(flatten(recorded).items()):
         if key in NOT_COMPARED or key.startswith("study.") or key not in wanted:
             continue
-        if value != wanted[key]:
-            out[key] = (value, wanted[key])
+        want = wanted[key]
+        if key == "precision":  # a run records `auto` resolved (machine.resolve_precision)
+            want = resolve_precision(want, wanted.get("device", "cpu"))
+        if value != want:
+            out[key] = (value, want)
     return out
 
 

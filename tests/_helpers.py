@@ -27,7 +27,13 @@ __all__ = ["TASKS", "CHANNELS", "STATE_ATTRS", "FREE", "MOVES", "OBSTACLE", "TAR
            "TASK_CHANNELS"]
 
 
+# The step backend `make_env` builds when a test names none: "auto" (the fused step where it runs),
+# or the one the `step_backend` fixture (tests/conftest.py) sets for each run of a test.
+DEFAULT_BACKEND = "auto"
+
+
 def make_env(task="debris", channel="centralized", B=4, seed=0, **kw) -> CPPOMDPEnv:
+    kw.setdefault("backend", DEFAULT_BACKEND)
     return CPPOMDPEnv(task=task, channel=channel, num_envs=B, seed=seed, **kw)
 
 

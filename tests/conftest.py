@@ -7,9 +7,21 @@ sys.path.insert(0, os.path.dirname(__file__))  # tests/_helpers.py
 
 torch.set_num_threads(1)  # tiny tensors: threads only add overhead on a 2-core runner
 
+import pytest  # noqa: E402
+
+
+@pytest.fixture(params=["fused", "torch"])
+def step_backend(request, monkeypatch):
+    """Runs a test once on each step backend: the reference tests written from the model
+    (`pytestmark = pytest.mark.usefixtures("step_backend")`) check the C++ step and the tensor step
+    alike, rather than the tensor step only through its bit-identity with the C++ one."""
+    import _helpers
+
+    monkeypatch.setattr(_helpers, "DEFAULT_BACKEND", request.param)
+    return request.param
+
 
 # --------------------------------------------------------------------------- training pipeline
-import pytest  # noqa: E402
 
 
 @pytest.fixture(scope="session")

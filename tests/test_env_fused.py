@@ -21,15 +21,25 @@ OPTIONS = {
 }
 
 
-def trajectory(backend: str, task: str, channel: str, steps: int = 150, B: int = 24, **kw):
-    """Outputs of `steps` slots of step_and_maybe_reset under a fixed random policy (resets included)."""
+def trajectory(backend: str, task: str, channel: str, steps: int = 150, B: int = 24, edges: bool = False, **kw):
+    """Outputs of `steps` slots of step_and_maybe_reset under a fixed random policy (resets included).
+
+    `edges`: the cases random moves rarely reach, on purpose. Grid b always moves in direction
+    b mod 4, so that it pushes against a border or a wall slot after slot and its episode runs to the
+    last slot K; DJCC buoys all talk (a collision every slot) on a third of the grids, exactly one
+    talks on another third, none on the rest."""
     env = CPPOMDPEnv(task=task, channel=channel, num_envs=B, seed=5, backend=backend, record_heatmaps=True, **kw)
     assert env.backend == backend
     gen = torch.Generator().manual_seed(9)
     td, outs = env.reset(), []
     for _ in range(steps):
-        td["robot", "action"] = torch.randint(4, (B,), generator=gen)
-        if channel == "distributed":  # sparse talk, so that single deliveries and collisions both happen
+        td["robot", "action"] = torch.arange(B) % 4 if edges else torch.randint(4, (B,), generator=gen)
+        if channel == "distributed" and edges:
+            talk = torch.zeros(B, env.G, dtype=torch.long)
+            talk[: B // 3] = 1
+            talk[B // 3: 2 * B // 3, 0] = 1
+            td["sensors", "action"] = talk
+        elif channel == "distributed":  # sparse talk, so that single deliveries and collisions both happen
             td["sensors", "action"] = (torch.rand(B, env.G, generator=gen) < 0.12).long()
         else:
             td["sensors", "action"] = torch.randint(env.cfg.sensor_actions, (B, env.G), generator=gen)
@@ -38,14 +48,15 @@ def trajectory(backend: str, task: str, channel: str, steps: int = 150, B: int =
     return outs, env.heatmaps(), env
 
 
+@pytest.mark.parametrize("edges", [False, True], ids=["random", "edges"])
 @pytest.mark.parametrize("option", sorted(OPTIONS))
 @pytest.mark.parametrize("task,channel", TASK_CHANNELS)
-def test_fused_step_equals_tensor_step(task, channel, option):
+def test_fused_step_equals_tensor_step(task, channel, option, edges):
     kw = dict(OPTIONS[option])
     if option == "small" and task == "muling":
         kw["n_targets"] = 1
-    ref, ref_heat, ref_env = trajectory("torch", task, channel, **kw)
-    got, got_heat, got_env = trajectory("fused", task, channel, **kw)
+    ref, ref_heat, ref_env = trajectory("torch", task, channel, edges=edges, **kw)
+    got, got_heat, got_env = trajectory("fused", task, channel, edges=edges, **kw)
     for t, (a, b) in enumerate(zip(ref, got)):
         for key in a.keys(include_nested=True, leaves_only=True):
             assert torch.equal(a.get(key), b.get(key)), f"slot {t}: {key} differs"
@@ -60,6 +71,9 @@ def test_fused_step_equals_tensor_step(task, channel, option):
         assert torch.stack([o["next", "episode", "deliveries"] for o in ref]).max() > 0
     if channel == "distributed":
         assert torch.stack([o["next", "episode", "collisions"] for o in ref]).max() > 0
+    if edges:  # the pushing grids ran to the last slot: truncated, not finished
+        truncated = torch.stack([o["next", "truncated"] for o in ref])
+        assert truncated.sum() >= ref_env.B // 4
 
 
 def test_backend_is_validated_before_any_work():

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 
+import pytest
 import torch
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -18,7 +19,10 @@ from torchrl.envs.utils import step_mdp
 from _helpers import (FREE, MOVES, OBSTACLE, TARGET, TASK_CHANNELS, UNKNOWN, block_cells_ref, dist,
                       fov_ref, make_env, snapshot, wall_rows)
 
-SETTINGS = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# The step backend is a function-scoped fixture, the same for every example of one test run.
+SETTINGS = settings(max_examples=25, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+pytestmark = pytest.mark.usefixtures("step_backend")  # each test on the fused and on the tensor step
 B, STEPS = 4, 36
 UP = 2
 

@@ -12,6 +12,8 @@ import torch
 
 from _helpers import FREE, OBSTACLE, do_step, make_env, set_debris, set_muling
 
+pytestmark = pytest.mark.usefixtures("step_backend")  # each test on the fused and on the tensor step
+
 SIGMA, RHO = 0.3, 7.0
 RIGHT, LEFT, UP, DOWN = 0, 1, 2, 3
 

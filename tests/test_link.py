@@ -127,6 +127,34 @@ def test_a_delayed_block_does_not_overwrite_fresher_information():
     assert (obs[0, 0, 1, 8:16] == 1).all() and (obs[0, 0, 0, 8:16] == 0).all()
 
 
+@pytest.mark.parametrize("aoi, overwritten", [(2, False), (3, True), (4, True)])
+def test_a_delayed_block_arriving_at_aoi_d_wins_against_information_as_old(aoi, overwritten):
+    """The boundary of "no more recent" (AoI >= d): the robot's own cell AoI d - 1 keeps its belief,
+    AoI d and d + 1 take the delayed block's value with AoI d."""
+    d = 3
+    env = make_env("debris", "centralized", B=1, K_p=1, link={"model": "ideal", "delay": d}, backend="torch")
+    obs = torch.zeros(1, 1, 5, 144, dtype=torch.uint8)
+    obs[0, 0, 1] = aoi
+    env._receive_late(obs, torch.arange(16)[None], torch.full((1, 16), 2, dtype=torch.uint8), d)
+    assert (obs[0, 0, 0, :16] == (2 if overwritten else 0)).all()
+    assert (obs[0, 0, 1, :16] == (d if overwritten else aoi)).all()
+    assert (obs[0, 0, 1, 16:] == aoi).all() and (obs[0, 0, 0, 16:] == 0).all()  # cells not in the block
+
+
+def test_gilbert_elliott_starts_in_the_bad_state_with_its_stationary_probability():
+    """Each episode's chain starts from its stationary law: bad with probability π = p_gb / (p_gb + p_bg)."""
+    cfg = LinkConfig(**GE)  # π = 0.2: a start drawn with 1 - π would read 0.8
+    B = 20_000
+    link = Link(cfg, B, 16, "cpu")
+    link.reset(torch.arange(B), torch.Generator().manual_seed(0))
+    share = link.bad.float().mean().item()
+    assert abs(share - cfg.stationary_bad) < 4 * math.sqrt(0.2 * 0.8 / B), share
+    rows = torch.arange(0, B, 2)  # a partial reset redraws only its rows
+    link.bad[:] = True
+    link.reset(rows, torch.Generator().manual_seed(1))
+    assert link.bad[1::2].all() and abs(link.bad[rows].float().mean().item() - 0.2) < 0.02
+
+
 def test_a_collision_is_decided_before_the_link():
     """DJCC with every buoy transmitting: every slot collides, so nothing reaches the link."""
     env = make_env("debris", "distributed", B=8, K_p=1, link={"model": "erasure", "p": 0.5}, backend="torch")
@@ -168,9 +196,10 @@ def test_the_link_counters_reach_the_evaluation():
     from cppomdp_rl.senders import make_sender
     from cppomdp_rl.training.evaluation import evaluate
 
-    cfg = EnvConfig.from_kwargs(task="debris", channel="centralized", link={"model": "erasure", "p": 0.5, "delay": 1})
+    # p = 0.2, not 0.5: a rate of lost where one of kept was counted (1 - p) must fail
+    cfg = EnvConfig.from_kwargs(task="debris", channel="centralized", link={"model": "erasure", "p": 0.2, "delay": 1})
     out = evaluate(cfg, "oracle", make_sender("closest", cfg, seed=0), 64, 32, seed=1, backend="auto")
-    assert out["link_deliveries"] > 0 and 0.3 < out["link_loss_rate"] < 0.7
+    assert out["link_deliveries"] > 300 and 0.1 < out["link_loss_rate"] < 0.3, out["link_loss_rate"]
     assert out["link_delayed"] == out["link_deliveries"] - out["link_lost"]
 
 

@@ -37,9 +37,6 @@ def test_bf16_learner_takes_a_gradient_step_with_fp32_gradients():
     env = EnvConfig(task="muling", channel="centralized").validate()
     from tensordict import TensorDict
 
-    learner = DQNLearner("robot", DQNConfig(width=8, batch_size=8, warmup=8, updates_per_batch=1), env,
-                         precision="bf16")
-
     B, g = 16, "robot"
     data = TensorDict({
         (g, "observation"): torch.randint(0, 4, (B, 4, 12, 12), dtype=torch.uint8),
@@ -49,12 +46,25 @@ def test_bf16_learner_takes_a_gradient_step_with_fp32_gradients():
         ("next", g, "done"): torch.zeros(B, 1, dtype=torch.bool),
         ("next", g, "terminated"): torch.zeros(B, 1, dtype=torch.bool),
     }, batch_size=[B])
-    learner.buffer.extend(data)
-    before = [p.detach().clone() for p in learner.loss.value_network_params.values(True, True)]
-    assert learner.update() is not None
-    after = list(learner.loss.value_network_params.values(True, True))
-    assert all(p.dtype == torch.float32 for p in after)
-    assert any(not torch.equal(a, b) for a, b in zip(after, before))
+    learners, losses = {}, {}
+    for precision in ("bf16", "fp32"):  # the same parameters, the same samples
+        torch.manual_seed(0)
+        learners[precision] = learner = DQNLearner(
+            "robot", DQNConfig(width=8, batch_size=8, warmup=8, updates_per_batch=1), env, precision=precision)
+        learner.buffer.extend(data)
+        torch.manual_seed(3)
+        losses[precision] = learner.update()
+    params = {k: list(l.loss.value_network_params.values(True, True)) for k, l in learners.items()}
+    torch.manual_seed(0)
+    before = list(DQNLearner("robot", DQNConfig(width=8), env).loss.value_network_params.values(True, True))
+    assert all(p.dtype == torch.float32 for p in params["bf16"])
+    # bf16's loss is fp32's to its ~3 digits, not equal; its step moves the same parameters the same way
+    assert losses["bf16"] == pytest.approx(losses["fp32"], rel=0.05) and losses["bf16"] != losses["fp32"]
+    step16 = torch.cat([(p - p0).detach().flatten() for p, p0 in zip(params["bf16"], before)])
+    step32 = torch.cat([(p - p0).detach().flatten() for p, p0 in zip(params["fp32"], before)])
+    # Adam's first step is ~lr × the gradient's sign: near-zero gradients may flip, the rest agree
+    assert float(torch.nn.functional.cosine_similarity(step16, step32, dim=0)) > 0.8
+    assert any(not torch.equal(a, b) for a, b in zip(params["bf16"], before))
 
 
 def test_unknown_precision_is_rejected_naming_the_key():

@@ -21,30 +21,34 @@ from pathlib import Path
 
 import torch
 from tensordict.nn import TensorDictSequential
+from torch.utils._python_dispatch import TorchDispatchMode
+from torch.utils.flop_counter import flop_registry
 from torchrl.collectors import Collector
 
 from ..config import BudgetConfig
 from ..envs import CPPOMDPEnv, EnvConfig, fused
 from ..envs.sensor_decision_env import SensorDecisionEnv
 from ..learners.dqn import DQNConfig, DQNLearner, make_learner
-from ..machine import cpu_name
+from ..machine import cpu_name, native_bf16, resolve_precision
 from ..senders.base import CommSlotsOnly
 
 
 def learners(env_cfg: EnvConfig, width: int, upb: dict, dqn: dict | None = None,
-             precision: str = "fp32") -> tuple[DQNLearner, DQNLearner]:
+             precision: str = "fp32", compile: bool = False) -> tuple[DQNLearner, DQNLearner]:
     """Robot and sensor learners; `dqn` (group → DQNConfig) replaces the width / upb defaults."""
     torch.manual_seed(0)
     dqn = dqn or {g: DQNConfig(width=width, updates_per_batch=upb[g]) for g in ("robot", "sensors")}
-    return tuple(make_learner(g, replace(dqn[g], warmup=0), env_cfg, precision=precision) for g in ("robot", "sensors"))
+    return tuple(make_learner(g, replace(dqn[g], warmup=0), env_cfg, precision=precision, compile=compile)
+                 for g in ("robot", "sensors"))
 
 
 class LoopBatches:
     """The training loop of one phase, a collector batch at a time: collect, add, update."""
 
     def __init__(self, env_cfg: EnvConfig, group: str, num_envs: int, frames_per_env: int, width: int, upb: dict,
-                 backend: str = "auto", dqn: dict | None = None, precision: str = "fp32", warmup_batches: int = 3):
-        robot, sensors = learners(env_cfg, width, upb, dqn, precision)
+                 backend: str = "auto", dqn: dict | None = None, precision: str = "fp32", warmup_batches: int = 3,
+                 compile: bool = False):
+        robot, sensors = learners(env_cfg, width, upb, dqn, precision, compile)
         env = CPPOMDPEnv(env_cfg, num_envs=num_envs, seed=0, backend=backend)
         if group == "robot":
             self.env, policy, self.learner = env, TensorDictSequential(robot.explore, CommSlotsOnly(sensors.greedy)), robot
@@ -73,16 +77,17 @@ class LoopBatches:
         self.collector.shutdown()
         slots = (self.slots() - self.slots0) if self.group == "sensors" else self.frames
         cfg = self.learner.cfg
+        updates_per_s = (self.learner.grad_steps - self.steps0) / seconds
         return {"seconds": seconds, "env_slots_per_s": slots / seconds, "decisions_per_s": self.frames / seconds,
-                "episodes_per_s": self.episodes / seconds,
-                "grad_updates_per_s": (self.learner.grad_steps - self.steps0) / seconds, "batches": batches,
+                "episodes_per_s": self.episodes / seconds, "grad_updates_per_s": updates_per_s,
+                "grad_samples_per_s": updates_per_s * cfg.batch_size, "batches": batches,
                 "updates_per_batch": cfg.updates_per_batch, "batch_size": cfg.batch_size, "width": cfg.width}
 
 
 def ceiling_batch(env_cfg: EnvConfig, group: str, num_envs: int, frames_per_env: int, width: int, upb: dict,
-                  dqn: dict | None = None, precision: str = "fp32"):
+                  dqn: dict | None = None, precision: str = "fp32", compile: bool = False, warm: bool = True):
     """One collector batch of the networks alone (acting forwards + the DQN updates), as a callable."""
-    robot, sensors = learners(env_cfg, width, upb, dqn, precision)
+    robot, sensors = learners(env_cfg, width, upb, dqn, precision, compile)
     dqn = robot.cfg if group == "robot" else sensors.cfg
     N, G = env_cfg.N, env_cfg.n_sensors
     rnet, snet = robot.greedy[0].module, sensors.greedy[0].module
@@ -112,8 +117,65 @@ def ceiling_batch(env_cfg: EnvConfig, group: str, num_envs: int, frames_per_env:
             loss.backward()
             opt.step()
 
-    one_batch()  # warm-up
+    if warm:
+        one_batch()  # warm-up (and, compiled, the compilation)
     return one_batch
+
+
+def batch_flops(env_cfg: EnvConfig, group: str, num_envs: int, frames_per_env: int, dqn: dict) -> int:
+    """The floating-point operations of one collector batch's networks (acting forwards, the loss's
+    online and target forwards, backward), counted by torch.utils.flop_counter on the eager fp32
+    ceiling batch: the work the loop must do, whatever precision or compilation runs it."""
+    one_batch = ceiling_batch(env_cfg, group, num_envs, frames_per_env, 0, {}, dqn, warm=False)
+    with FlopCount() as counter:
+        one_batch()
+    return counter.flops
+
+
+class FlopCount(TorchDispatchMode):
+    """torch.utils.flop_counter's per-op formulas (convolutions, matmuls and their backward), summed.
+
+    FlopCounterMode itself also tracks modules, and its tracker fails on the multi-agent networks'
+    TensorDict parameters (it tests them for truth); this counts the same formulas without it."""
+
+    def __init__(self):
+        super().__init__()
+        self.flops = 0
+
+    def __torch_dispatch__(self, func, types, args=(), kwargs=None):
+        kwargs = kwargs or {}
+        out = func(*args, **kwargs)
+        formula = flop_registry.get(func._overloadpacket)
+        if formula is not None:
+            self.flops += formula(*args, **kwargs, out_val=out)
+        return out
+
+
+def gemm_peak(dtype: torch.dtype, n: int = 1024, seconds: float = 0.5) -> float:
+    """GFLOP/s of an n×n matmul in `dtype` on this thread count: the roofline's compute peak."""
+    a, b = torch.randn(n, n).to(dtype), torch.randn(n, n).to(dtype)
+    a @ b
+    count, t0 = 0, time.perf_counter()
+    while count == 0 or time.perf_counter() - t0 < seconds:
+        a @ b
+        count += 1
+    return 2 * n**3 * count / (time.perf_counter() - t0) / 1e9
+
+
+def roofline() -> dict:
+    """The GEMM peaks the loop is measured against, fp32 and bf16, in this process."""
+    return {"fp32_gemm_gflops": gemm_peak(torch.float32), "bf16_gemm_gflops": gemm_peak(torch.bfloat16),
+            "native_bf16": native_bf16("cpu")}
+
+
+def with_roofline(row: dict, flops: int, peaks: dict, precision: str) -> dict:
+    """Adds the loop's achieved GFLOP/s (the batch's network FLOPs over its wall time) and its
+    fraction of the GEMM peak of the precision it ran in."""
+    achieved = flops / row["loop_s_per_batch"] / 1e9
+    peak = peaks["bf16_gemm_gflops" if precision == "bf16" else "fp32_gemm_gflops"]
+    row.update(network_gflop_per_batch=flops / 1e9, achieved_gflops=achieved, fraction_of_peak=achieved / peak,
+               precision=precision)
+    return row
 
 
 def interleaved(loop: LoopBatches, ceiling, batches: int, every: int) -> tuple[float, float, int]:
@@ -154,17 +216,32 @@ PHASE_TYPES = {  # phase type → (experiment whose config it runs, learning gro
 }
 
 
-def budget_config(budget: str, strategy: str, task: str, precision: str):
+def budget_config(budget: str, strategy: str, task: str, precision: str = ""):
     """The validated TrainConfig of `+experiment=<strategy>_<task> budget=<budget>`: the bench runs
-    the learners, collector shape and replay ratio a real run of that budget would."""
+    the learners, collector shape, replay ratio, precision and compilation a real run of that
+    budget would (`precision`, if given, replaces the budget's). `budget` may carry overrides after
+    commas: `paper_fast,robot.batch_size=128,robot.updates_per_batch=32`."""
+    budget, *extra = budget.split(",")
     from hydra import compose, initialize_config_dir
 
     from ..config import register_configs, to_dataclass
 
     register_configs()
+    overrides = [f"+experiment={strategy}_{task}", f"budget={budget}", *extra] + ([f"precision={precision}"] if precision else [])
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        return to_dataclass(compose("config", overrides=[f"+experiment={strategy}_{task}", f"budget={budget}",
-                                                         f"precision={precision}"]))
+        cfg = to_dataclass(compose("config", overrides=overrides))
+    cfg.precision = resolve_precision(cfg.precision, cfg.device)
+    return cfg
+
+
+def phase_loop(cfg, group: str, backend: str, warmup_batches: int = 2) -> tuple["LoopBatches", object, int]:
+    """A phase type's loop, its interleaved ceiling and its network FLOPs per batch, at `cfg`'s settings."""
+    num_envs, frames_per_env = cfg.budget.collector_shape(group)
+    dqn = {"robot": cfg.robot, "sensors": cfg.sensors}
+    loop = LoopBatches(cfg.env, group, num_envs, frames_per_env, 0, {}, backend, dqn, cfg.precision,
+                       warmup_batches=warmup_batches, compile=cfg.compile)
+    ceiling = ceiling_batch(cfg.env, group, num_envs, frames_per_env, 0, {}, dqn, cfg.precision, cfg.compile)
+    return loop, ceiling, batch_flops(cfg.env, group, num_envs, frames_per_env, dqn)
 
 
 def budget_rows(budget: str, task: str, batches: int, every: int, backend: str, precision: str) -> tuple[list, dict]:
@@ -172,20 +249,19 @@ def budget_rows(budget: str, task: str, batches: int, every: int, backend: str, 
     whole run of each strategy: Σ over its phases of episodes × K slots / the measured robot slots
     per second. An episode lasts at most K slots, so this is an upper bound (a trained robot's
     episodes are shorter); a run's own results.json records its real wall time per phase."""
-    rows, rate = [], {}
+    rows, rate, peaks = [], {}, roofline()
     for name, (strategy, group) in PHASE_TYPES.items():
         cfg = budget_config(budget, strategy, task, precision)
+        loop, ceiling, flops = phase_loop(cfg, group, backend)
         num_envs, frames_per_env = cfg.budget.collector_shape(group)
-        dqn = {"robot": cfg.robot, "sensors": cfg.sensors}
-        loop = LoopBatches(cfg.env, group, num_envs, frames_per_env, 0, {}, backend, dqn, precision, warmup_batches=2)
-        ceiling = ceiling_batch(cfg.env, group, num_envs, frames_per_env, 0, {}, dqn, precision)
         r = measured_row(loop, ceiling, batches, every, phase_type=name, group=group, channel=cfg.env.channel,
-                         num_envs=num_envs, frames_per_env=frames_per_env)
+                         num_envs=num_envs, frames_per_env=frames_per_env, compile=cfg.compile)
         r["robot_slots_per_s"] = r["env_slots_per_s"]
-        rows.append(r)
+        rows.append(with_roofline(r, flops, peaks, cfg.precision))
         rate[name] = r["robot_slots_per_s"] / cfg.env.K  # episodes/s if every episode ran to K
         print(f"{name:18s}: {r['robot_slots_per_s']:9,.0f} robot slots/s {r['episodes_per_s']:7.1f} episodes/s  "
-              f"{r['fraction_of_ceiling']:.0%} of the network-only ceiling", flush=True)
+              f"{r['fraction_of_ceiling']:.0%} of the network-only ceiling, {r['achieved_gflops']:.1f} GFLOP/s "
+              f"({r['fraction_of_peak']:.0%} of the {cfg.precision} GEMM peak)", flush=True)
     from ..training.rounds import schedule
 
     projected = {}
@@ -197,7 +273,40 @@ def budget_rows(budget: str, task: str, batches: int, every: int, backend: str, 
         seconds = sum(p.episodes / rate["robot phase" if p.group == "robot" else sensor_type] for p in phases)
         projected[strategy] = {"minutes": seconds / 60, "episodes": sum(p.episodes for p in phases)}
         print(f"projected {strategy}_{task} at budget={budget}: {seconds / 60:6.1f} min (upper bound)", flush=True)
-    return rows, projected
+    return rows, projected, peaks
+
+
+def compare_rows(base: str, new: str, task: str, batches: int, backend: str) -> tuple[list, dict]:
+    """Each phase type at budget `base` and at budget `new`, paired: the two loops alternate batch by
+    batch in this process (base, new, base, ...), so both see the same minutes of the machine. A row
+    per phase type with both budgets' rates and their ratios, new over base."""
+    rows, peaks = [], roofline()
+    for name, (strategy, group) in PHASE_TYPES.items():
+        arms = {}
+        for which, budget in (("base", base), ("new", new)):
+            cfg = budget_config(budget, strategy, task)
+            loop, _, flops = phase_loop(cfg, group, backend)
+            arms[which] = (cfg, loop, flops)
+        seconds = {"base": 0.0, "new": 0.0}
+        for _ in range(batches):
+            for which in ("base", "new"):
+                t = time.perf_counter()
+                arms[which][1]()
+                seconds[which] += time.perf_counter() - t
+        row = {"phase_type": name, "group": group}
+        for which, (cfg, loop, flops) in arms.items():
+            r = loop.stats(seconds[which], batches)
+            r.update(loop_s_per_batch=seconds[which] / batches, settings=base if which == "base" else new,
+                     compile=cfg.compile)
+            row[which] = with_roofline(r, flops, peaks, cfg.precision)
+        for key in ("env_slots_per_s", "grad_samples_per_s", "achieved_gflops"):
+            row[f"ratio_{key}"] = row["new"][key] / row["base"][key]
+        rows.append(row)
+        print(f"{name:18s}: {row['base']['env_slots_per_s']:9,.0f} -> {row['new']['env_slots_per_s']:9,.0f} slots/s "
+              f"({row['ratio_env_slots_per_s']:.2f}x), gradient samples/s {row['base']['grad_samples_per_s']:8,.0f} -> "
+              f"{row['new']['grad_samples_per_s']:8,.0f} ({row['ratio_grad_samples_per_s']:.2f}x); "
+              f"{row['base']['fraction_of_peak']:.0%} -> {row['new']['fraction_of_peak']:.0%} of the GEMM peak", flush=True)
+    return rows, peaks
 
 
 def main(argv=None):
@@ -217,7 +326,9 @@ def main(argv=None):
     ap.add_argument("--out", default="bench_results/training.json")
     ap.add_argument("--budget", default="", help="bench a budget's own settings (e.g. paper): one row per phase "
                     "type and the projected wall time of each strategy; the width/upb/shape flags are then unused")
-    ap.add_argument("--precision", default="fp32", help="fp32 or bf16 (with --budget)")
+    ap.add_argument("--precision", default="", help="fp32, bf16 or auto (with --budget; default: the budget's own)")
+    ap.add_argument("--compare", nargs=2, metavar=("BASE", "NEW"), default=None,
+                    help="two budgets' loops, paired batch by batch in this run, e.g. --compare paper paper_fast")
     a = ap.parse_args(argv)
     env_cfg = EnvConfig(task=a.task, channel=a.channel).validate()
     fused.resolve(a.env_backend, "cpu")  # a bad name fails before any work
@@ -225,10 +336,15 @@ def main(argv=None):
         raise ValueError(f"--batches={a.batches} and --ceiling-every={a.ceiling_every} must be >= 1")
     meta = {"env_backend": a.env_backend, "torch_threads": torch.get_num_threads(),
             "machine": cpu_name(), "cpus": os.cpu_count(), "torch": torch.__version__}
+    if a.compare:
+        rows, peaks = compare_rows(*a.compare, a.task, a.batches, a.env_backend)
+        write({"benchmark": "training", "compare": a.compare, "task": a.task, **meta, "roofline": peaks,
+               "rows": rows, "note": "base and new alternate batch by batch in one process"}, a.out)
+        return
     if a.budget:
-        rows, projected = budget_rows(a.budget, a.task, a.batches, a.ceiling_every, a.env_backend, a.precision)
-        out = {"benchmark": "training", "budget": a.budget, "task": a.task, "precision": a.precision, **meta,
-               "rows": rows, "projected_run_minutes": projected,
+        rows, projected, peaks = budget_rows(a.budget, a.task, a.batches, a.ceiling_every, a.env_backend, a.precision)
+        out = {"benchmark": "training", "budget": a.budget, "task": a.task, "precision": a.precision or "budget's",
+               **meta, "roofline": peaks, "rows": rows, "projected_run_minutes": projected,
                "note": "untrained agents: episodes near K slots, so the projection is an upper bound"}
         write(out, a.out)
         return

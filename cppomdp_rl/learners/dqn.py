@@ -149,12 +149,12 @@ class DQNLearner:
     """The learning machinery of one group; `explore` acts ε-greedily, `greedy` acts greedily."""
 
     def __init__(self, group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.device | str = "cpu",
-                 precision: str = "fp32"):
+                 precision: str = "fp32", compile: bool = False):
         if group not in GROUPS:
             raise ValueError(f"group={group!r} is unknown: choose one of {GROUPS}")
         if precision not in PRECISIONS:
             raise ValueError(f"precision={precision!r} is invalid: choose one of {PRECISIONS}")
-        self.precision = precision
+        self.precision, self.compile = precision, compile
         self.group, self.cfg, self.env_cfg, self.device = group, cfg, env_cfg, torch.device(device)
         if group == "robot":
             n_actions, self.shape = 4, ()
@@ -172,6 +172,12 @@ class DQNLearner:
     def _build(self):
         c, k = self.cfg, self.keys
         self.greedy = greedy_policy(self.group, c, self.env_cfg, self.device, self.precision)
+        if self.compile:
+            # In place (nn.Module.compile): the parameters, their names and the state dict stay the
+            # module's own, so the loss's online and target parameters, which TorchRL swaps into this
+            # module for each call, run through the same compiled graphs. Dynamic shapes: the sender acts
+            # on a varying number of grids (those on a communication slot), which would recompile.
+            self.greedy[0].module.compile(dynamic=True)
         anneal_never = 1  # ε is set from the phase's progress by `set_progress`, not stepped
         self.egreedy = EGreedyModule(self.spec, eps_init=float(c.eps_init), eps_end=float(c.eps_end),
                                      annealing_num_steps=anneal_never, action_key=k["action"], device=self.device)
@@ -324,13 +330,13 @@ class DQNLearner:
 
 
 def make_learner(group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.device | str = "cpu",
-                 precision: str = "fp32") -> DQNLearner:
+                 precision: str = "fp32", compile: bool = False) -> DQNLearner:
     """The group's learner: independent DQN, or for the sensors a mixing one (`sensors.learner`)."""
     if group == "sensors" and cfg.learner != "independent":
         from .mixers import MixingLearner
 
-        return MixingLearner(group, cfg, env_cfg, device, precision)
-    return DQNLearner(group, cfg, env_cfg, device, precision)
+        return MixingLearner(group, cfg, env_cfg, device, precision, compile)
+    return DQNLearner(group, cfg, env_cfg, device, precision, compile)
 
 
 __all__ = ["DQNConfig", "DQNLearner", "LEARNERS", "greedy_policy", "make_learner", "NonFiniteLoss",

@@ -15,7 +15,7 @@ import torch
 from omegaconf import OmegaConf
 
 from ..config import TrainConfig, validate
-from ..machine import cpu_name
+from ..machine import cpu_name, native_bf16, resolve_precision
 from . import checkpoint, figures
 from .evaluation import evaluate
 from .trainer import Trainer, curve
@@ -86,6 +86,7 @@ def run_experiment(cfg: TrainConfig, run_dir: Path) -> dict:
     run in that folder goes on instead, with its own config.yaml; of `cfg`, only the keys in
     RESUME_OVERRIDES are used."""
     cfg, resume = validate(cfg), bool(cfg.resume)  # a TrainConfig built in code has not met `to_dataclass`
+    cfg.precision = resolve_precision(cfg.precision, cfg.device)  # written resolved: a resume keeps it
     if resume:
         run_dir = Path(cfg.resume)
         saved = load_run_config(run_dir)  # validated before anything is written
@@ -130,7 +131,8 @@ def train_and_evaluate(cfg: TrainConfig, run_dir: Path, resume: bool) -> dict:
         "config": OmegaConf.to_container(OmegaConf.structured(cfg)),
         "phases": trainer.records, "train_wall_s": trainer.train_wall_s, "eval_wall_s": eval_wall,
         "machine": {"platform": platform.platform(), "cpu": cpu_name(), "torch": torch.__version__,
-                    "threads": torch.get_num_threads(), "device": cfg.device},
+                    "threads": torch.get_num_threads(), "device": cfg.device,
+                    "native_bf16": native_bf16(cfg.device), "precision": cfg.precision, "compile": cfg.compile},
         "evaluation": {k: v for k, v in learned.items() if k != "n_step_all"},
         "oracle_planner": {k: v for k, v in planner.items() if not k.startswith("heatmap") and k != "n_step_all"},
     }

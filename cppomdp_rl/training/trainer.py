@@ -26,6 +26,7 @@ from ..config import TrainConfig, flat_dict
 from ..envs import CPPOMDPEnv
 from ..envs.sensor_decision_env import SensorDecisionEnv
 from ..learners.dqn import DQNLearner, make_learner
+from ..machine import resolve_precision
 from ..strategies import strategy_of
 from . import checkpoint
 from .rounds import Phase, schedule
@@ -65,6 +66,7 @@ class ResumableTensorboardLogger(TensorboardLogger):
 # (which keep the old behaviour), so that those checkpoints still resume.
 LATER_DEFAULTS = {f"{g}.{k}": v for g in ("robot", "sensors")
                   for k, v in (("learner", "independent"), ("credit", "window"), ("mixing_embed_dim", 32))}
+LATER_DEFAULTS["compile"] = False
 
 
 def run_identity(cfg: TrainConfig) -> dict:
@@ -120,9 +122,11 @@ class Trainer:
         self.ckpt_dir = self.run_dir / "checkpoints"
         torch.manual_seed(cfg.seed)
         self.strategy = strategy_of(cfg)
-        self.learners = {"robot": make_learner("robot", cfg.robot, cfg.env, self.device, cfg.precision)}
+        precision = resolve_precision(cfg.precision, cfg.device)  # run_experiment resolved it already
+        self.learners = {"robot": make_learner("robot", cfg.robot, cfg.env, self.device, precision, cfg.compile)}
         if cfg.strategy.learn_sensors:
-            self.learners["sensors"] = make_learner("sensors", cfg.sensors, cfg.env, self.device, cfg.precision)
+            self.learners["sensors"] = make_learner("sensors", cfg.sensors, cfg.env, self.device, precision,
+                                                    cfg.compile)
         b = cfg.budget
         self.phases = schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes)
         self.phase_index, self.phase_episodes = 0, 0

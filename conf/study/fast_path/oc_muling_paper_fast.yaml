@@ -1,0 +1,10 @@
+# @package _global_
+# oc_muling at budget=paper_fast, 20 000 robot episodes (conf/study/fast_path.yaml).
+defaults:
+  - /experiment: oc_muling
+  - override /budget: paper_fast
+study:
+  run: oc_muling_paper_fast_s${seed}
+budget:
+  robot_episodes: 20000
+  checkpoint_every: 5000

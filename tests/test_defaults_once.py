@@ -40,8 +40,13 @@ def test_budgets_set_no_learner_keys_and_presets_repeat_no_default():
     for path in sorted((CONF / "budget").glob("*.yaml")):
         cfg = OmegaConf.load(path)
         assert not {"robot", "sensors"} & set(cfg), f"{path.name} sets learner keys: move them to conf/learner/tuned/"
-        assert set(cfg) - {"defaults"} <= {"budget", "env"}, f"{path.name} sets {sorted(set(cfg))}"
+        # (and how it computes: compile, precision, which change no learner setting)
+        assert set(cfg) - {"defaults"} <= {"budget", "env", "compile", "precision"}, f"{path.name} sets {sorted(set(cfg))}"
         chosen = {str(k): v for entry in cfg.defaults if not isinstance(entry, str) for k, v in entry.items()}
+        extends = [e for e in cfg.defaults if isinstance(e, str) and e != "_self_"]
+        if extends:  # another budget's file, learner presets included (paper_fast: paper on the fast path)
+            assert not chosen and all((CONF / "budget" / f"{e}.yaml").is_file() for e in extends), path.name
+            continue
         assert set(chosen) == {"/learner/tuned@robot", "/learner/tuned@sensors"}, path.name
         used |= set(chosen.values())
     assert used == presets  # no preset is left unused

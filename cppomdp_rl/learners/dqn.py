@@ -15,7 +15,8 @@ from typing import Optional
 import torch
 from tensordict import TensorDict, TensorDictBase
 from tensordict.nn import TensorDictModule, TensorDictSequential
-from torchrl.data import Categorical, LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.data import (Categorical, LazyTensorStorage, TensorDictPrioritizedReplayBuffer,
+                          TensorDictReplayBuffer)
 from torchrl.data.postprocs import MultiStep
 from torchrl.modules import EGreedyModule, QValueModule
 from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate, ValueEstimators
@@ -57,6 +58,14 @@ class DQNConfig:
     learner: str = "independent"
     credit: str = "window"  # an independent buoy's reward: "window" (SPEC) or "difference"
     mixing_embed_dim: int = 32  # qmix: the mixer's hidden width
+    # Sample-efficiency options (Hessel et al. 2018's Rainbow parts, LayerNorm as in PQN); all off is
+    # the paper's DQN. prioritized: replay sampled ∝ |TD error|^α with importance weights^β
+    # (TorchRL's TensorDictPrioritizedReplayBuffer; the loss writes the priorities).
+    prioritized: bool = False
+    priority_alpha: float = 0.6
+    priority_beta: float = 0.4
+    dueling: bool = False  # robot only: Q = V + A - mean(A) from the trunk's features (Wang et al. 2016)
+    layer_norm: bool = False  # robot only: LayerNorm on the trunk's features and in the head
 
     def validate(self, name: str, n_actions: int | None = None) -> "DQNConfig":
         """Range checks; with `n_actions`, also the checks that depend on the group's action count."""
@@ -83,6 +92,15 @@ class DQNConfig:
             need(self.learner == "independent", "learner", "'independent' for the robot (one agent)")
             need(self.credit == "window", "credit", "'window' for the robot (one agent)")
         need(self.mixing_embed_dim >= 1, "mixing_embed_dim", ">= 1")
+        need(finite_in(self.priority_alpha, 0, 1), "priority_alpha", "in [0, 1]")
+        need(finite_in(self.priority_beta, 0, 1), "priority_beta", "in [0, 1]")
+        if name == "sensors":
+            for key in ("dueling", "layer_norm"):
+                need(not getattr(self, key), key, "False for the sensors (the robot's network only)")
+            need(not (self.prioritized and self.learner != "independent"), "prioritized",
+                 f"False with learner={self.learner!r} (the mixing loss writes no per-sample priority)")
+        if self.dueling or self.layer_norm:
+            need(self.network == "tiled", "network", "'tiled' with dueling or layer_norm")
         need(finite_in(self.gamma, 0, 1), "gamma", "in [0, 1]")
         need(self.loss_function in ("l2", "smooth_l1", "l1"), "loss_function", "'l2', 'smooth_l1' or 'l1'")
         need(self.batch_size >= 1, "batch_size", ">= 1")
@@ -133,7 +151,8 @@ def greedy_policy(group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.
     """The group's Q-network and greedy `QValueModule`, and nothing else: what evaluating a
     trained policy needs (no optimizer, no replay buffer, no target network)."""
     if group == "robot":
-        net = robot_qnet(cfg.network, 4, env_cfg.aoi_max, N=env_cfg.N, block=env_cfg.block, width=cfg.width)
+        net = robot_qnet(cfg.network, 4, env_cfg.aoi_max, N=env_cfg.N, block=env_cfg.block, width=cfg.width,
+                         dueling=cfg.dueling, layer_norm=cfg.layer_norm)
     else:
         net = SensorQNet(cfg.network, env_cfg.n_sensors, env_cfg.sensor_actions, env_cfg.aoi_max,
                          share_params=cfg.share_params, N=env_cfg.N, block=env_cfg.block, width=cfg.width)
@@ -186,9 +205,13 @@ class DQNLearner:
         self.loss = self._make_loss()
         self.updater = self._target_updater()
         self.optim = torch.optim.Adam(self.loss.parameters(), lr=c.lr, foreach=True)
-        self.buffer = TensorDictReplayBuffer(
-            storage=LazyTensorStorage(c.buffer_size, device=self.device), batch_size=c.batch_size
-        )
+        storage = LazyTensorStorage(c.buffer_size, device=self.device)
+        if c.prioritized:  # new transitions enter at the highest priority so far; the loss writes "td_error"
+            self.buffer = TensorDictPrioritizedReplayBuffer(alpha=c.priority_alpha, beta=c.priority_beta,
+                                                            storage=storage, batch_size=c.batch_size,
+                                                            priority_key="td_error")
+        else:
+            self.buffer = TensorDictReplayBuffer(storage=storage, batch_size=c.batch_size)
         self.multistep = None
         if c.n_steps > 1:
             g = self.group
@@ -300,6 +323,8 @@ class DQNLearner:
             loss.backward()
             torch.nn.utils.clip_grad_norm_(params, c.max_grad_norm)
             self.optim.step()
+            if c.prioritized:
+                self.buffer.update_tensordict_priority(sample)
             self.updater.step()
             self.grad_steps += 1
             total += loss.item()

@@ -195,19 +195,42 @@ def channel_scales(in_ch: int, aoi_max: int) -> list[float]:
     return [1 / 3, 1 / aoi_max, 1.0, 1.0, 1 / 3][:in_ch]
 
 
-def robot_qnet(arch: str, n_actions: int, aoi_max: int, N: int = 12, block: int = 4, width: int = 64) -> nn.Module:
-    """[*, 4, N, N] uint8 → [*, n_actions] Q-values."""
+class DuelingHead(nn.Module):
+    """Q = V + A − mean(A) over a trunk's features (Wang et al. 2016), two MLP streams.
+
+    TorchRL's DuelingCnnDQNet / DuelingMlpDQNet bring their own trunks; this is the head alone, so
+    that the tiled trunk stays as it is."""
+
+    def __init__(self, in_features: int, n_actions: int, num_cells: list[int], norm: dict):
+        super().__init__()
+        self.value = MLP(in_features=in_features, out_features=1, num_cells=num_cells, activation_class=nn.ReLU, **norm)
+        self.advantage = MLP(in_features=in_features, out_features=n_actions, num_cells=num_cells,
+                             activation_class=nn.ReLU, **norm)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        a = self.advantage(x)
+        return self.value(x) + a - a.mean(-1, keepdim=True)
+
+
+def robot_qnet(arch: str, n_actions: int, aoi_max: int, N: int = 12, block: int = 4, width: int = 64,
+               dueling: bool = False, layer_norm: bool = False) -> nn.Module:
+    """[*, 4, N, N] uint8 → [*, n_actions] Q-values. `dueling` and `layer_norm` (tiled only) change
+    the head: two streams, and LayerNorm on the trunk's features and after each hidden layer."""
     if arch in ("mlp", "ego"):
         side = 2 * N - 1 if arch == "ego" else N
         layers = [ObsScale(channel_scales(4, aoi_max))] + ([EgoCentre(N)] if arch == "ego" else [])
         return RobotQNet(*layers, nn.Flatten(-3), MLP(in_features=4 * side * side, out_features=n_actions,
                                                           num_cells=MLP_CELLS, activation_class=nn.ReLU))
     conv, flat = _conv_kwargs(arch, 4, N, block, width)
-    net = RobotQNet(
-        ObsScale(channel_scales(4, aoi_max), channels_last=True),
-        ConvNet(**conv),
-        MLP(in_features=flat, out_features=n_actions, num_cells=_head_cells(arch), activation_class=nn.ReLU),
-    )
+    cells = _head_cells(arch)
+    if not (dueling or layer_norm):  # the paper's network, as every committed run has it
+        head = [MLP(in_features=flat, out_features=n_actions, num_cells=cells, activation_class=nn.ReLU)]
+    else:
+        norm = dict(norm_class=nn.LayerNorm, norm_kwargs=[{"normalized_shape": c} for c in cells]) if layer_norm else {}
+        head = ([nn.LayerNorm(flat)] if layer_norm else []) + [
+            DuelingHead(flat, n_actions, cells, norm) if dueling else
+            MLP(in_features=flat, out_features=n_actions, num_cells=cells, activation_class=nn.ReLU, **norm)]
+    net = RobotQNet(ObsScale(channel_scales(4, aoi_max), channels_last=True), ConvNet(**conv), *head)
     return net.to(memory_format=torch.channels_last)  # conv weights NHWC too (loaded weights keep it)
 
 

@@ -268,6 +268,10 @@ class Trainer:
     def run_chunk(self, phase: Phase, learner: DQNLearner, chunk: int, target: int, bar) -> int:
         cfg, b = self.cfg, self.cfg.budget
         seed = chunk_seed(cfg.seed, phase.index, chunk)
+        if learner.cfg.prioritized:
+            # TorchRL's PrioritizedSampler draws from numpy's global generator, which no checkpoint
+            # holds: seeded per chunk, a run resumed at a chunk boundary samples as the uninterrupted one.
+            np.random.seed(seed)
         num_envs, frames_per_env = b.collector_shape(phase.group)
         env = CPPOMDPEnv(cfg.env, num_envs=num_envs, device=self.device, seed=seed, backend=cfg.env_backend)
         if phase.group == "robot":

@@ -115,8 +115,39 @@ def register_configs() -> None:
 
 def to_dataclass(cfg) -> TrainConfig:
     """OmegaConf (Hydra) config → validated `TrainConfig`."""
+    if not isinstance(cfg, TrainConfig):
+        reject_unknown_keys(cfg)
     obj = OmegaConf.to_object(cfg) if not isinstance(cfg, TrainConfig) else cfg
     return validate(obj)
+
+
+def unknown_keys(node, prefix: str = "") -> list[str]:
+    """The keys of a structured OmegaConf config that its dataclass does not define, nested too.
+
+    Hydra lets `+env.KP=3` append a key to a structured node, and OmegaConf.to_object then sets it as
+    a stray attribute that nothing reads or writes: the key would be silently dropped."""
+    from omegaconf import DictConfig
+
+    schema = OmegaConf.get_type(node)
+    known = {f.name for f in fields(schema)} if schema is not None and hasattr(schema, "__dataclass_fields__") else None
+    out = []
+    for key in node.keys():
+        if known is not None and key not in known:
+            out.append(f"{prefix}{key}")
+            continue
+        child = node._get_node(key)
+        if isinstance(child, DictConfig) and not child._is_none() and not child._is_missing():
+            out += unknown_keys(child, f"{prefix}{key}.")
+    return out
+
+
+def reject_unknown_keys(cfg) -> None:
+    """A ValueError naming the first key the schema does not define, however it was added."""
+    extra = unknown_keys(cfg)
+    if extra:
+        raise ValueError(f"{extra[0]} is not a config key (the schema defines no such key; a key given with "
+                         f"'+' is refused like any other misspelt key)" + (f"; also {', '.join(extra[1:])}"
+                                                                             if extra[1:] else ""))
 
 
 MAX_SEED = 2**63 - 1  # torch.manual_seed takes a uint64 (2**64 overflows it); an int64 fits numpy and TensorBoard

@@ -48,7 +48,8 @@ class EvaluateConfig:
     device: str = "cpu"
     env_backend: str = "auto"  # the simulator's step (see TrainConfig.env_backend)
     threads: int = 0  # torch intra-op threads, as in training; 0 keeps torch's default
-    out: Optional[str] = None
+    out: Optional[str] = None  # a new .json file outside any run folder (cli.check_output)
+    overwrite: bool = False  # out= may replace an existing file
     env: EnvConfig = field(default_factory=EnvConfig)
     study: EvaluationStudyConfig = field(default_factory=EvaluationStudyConfig)
 
@@ -65,7 +66,7 @@ def load_run(run_dir: Path, device: str = "cpu"):
     from .training.rounds import schedule
     from .training.run import load_run_config
 
-    cfg = load_run_config(run_dir)
+    cfg = load_run_config(run_dir, key="run_dir")
     cfg.device = device
     state = checkpoint.load(Path(run_dir) / "checkpoints" / "policy.pt", allow_unchecked=True)  # committed runs predate checksums
     groups = ("robot", "sensors") if cfg.strategy.learn_sensors else ("robot",)
@@ -87,8 +88,13 @@ def run(ec: EvaluateConfig) -> dict:
 
     from .config import MAX_SEED, check_device
 
-    if ec.n_test < 1 or ec.num_envs < 1:
-        raise ValueError(f"n_test={ec.n_test} and num_envs={ec.num_envs} must be >= 1")
+    from .cli import check_output
+
+    for key in ("n_test", "num_envs"):
+        if getattr(ec, key) < 1:
+            raise ValueError(f"{key}={getattr(ec, key)!r} is invalid: must be >= 1")
+    if ec.out:
+        check_output("out", [Path(ec.out)], ec.overwrite)
     if not 0 <= ec.seed <= MAX_SEED:
         raise ValueError(f"seed={ec.seed!r} is invalid: must be an integer in [0, 2**63-1]")
     check_device(ec.device)

@@ -79,7 +79,8 @@ class RenderConfig:
     episodes: int = 1
     skip: int = 0  # episodes played (not written) before the first one written, which is episode_<skip>
     seed: int = 12345
-    out: str = "episode.gif"  # .gif or .mp4; episode i goes to <stem>_<i><suffix>
+    out: str = "episode.gif"  # .gif or .mp4; episode i goes to <stem>_<i><suffix>, outside any run folder
+    overwrite: bool = False  # the episode files may replace existing ones
     fps: float = 4.0
     dpi: int = 80
     device: str = "cpu"
@@ -371,6 +372,9 @@ def check(rc: RenderConfig) -> None:
     if rc.robot is not None and rc.robot not in ROBOTS:
         raise ValueError(f"robot={rc.robot!r} is invalid: must be one of {ROBOTS} (or omitted with run_dir)")
     check_device(rc.device)
+    from .cli import check_output
+
+    check_output("out", episode_paths(rc.out, rc.skip, rc.episodes), rc.overwrite)
 
 
 def run(rc: RenderConfig) -> list[tuple[Path, Episode]]:
@@ -391,7 +395,6 @@ def run(rc: RenderConfig) -> list[tuple[Path, Episode]]:
     renderer, written = Renderer(env_cfg, rc.dpi), []
     try:
         for path, ep in zip(episode_paths(rc.out, rc.skip, rc.episodes), episodes[rc.skip:]):
-            path.parent.mkdir(parents=True, exist_ok=True)
             write(path, renderer.frames(ep), rc.fps)
             print(f"{path}: N_step {ep.n_step} ({'success' if ep.success else 'not finished'}), "
                   f"{ep.n_step + 1} frames, {ep.collisions} collision slots")

@@ -40,6 +40,25 @@ def test_misspelt_key_fails_in_hydra_and_writes_nothing(override, key, tmp_path)
     assert files_in(tmp_path) == []
 
 
+@pytest.mark.parametrize("override,key", [("+env.KP=3", "env.KP"), ("+budget.robot_episode=5", "budget.robot_episode"),
+                                          ("+colour=red", "colour"), ("+env.link.pp=0.1", "env.link.pp")])
+def test_a_key_added_with_plus_is_refused_naming_it_and_writes_nothing(override, key, tmp_path):
+    """Hydra's own hint for a misspelt key is to add it with '+', which a structured config takes:
+    the schema then refuses it, exit 2, before anything is written."""
+    run_dir = tmp_path / "run"
+    p = cli(*BASE, override, f"hydra.run.dir={run_dir}", cwd=tmp_path)
+    assert p.returncode == 2, p.stderr[-2000:]
+    assert f"error: {key} is not a config key" in p.stderr, p.stderr[-2000:]
+    assert not run_dir.exists() and files_in(tmp_path) == []
+
+
+@pytest.mark.parametrize("module", ["cppomdp_rl.evaluate", "cppomdp_rl.render"])
+def test_the_evaluate_and_render_clis_refuse_a_plus_key_too(module, tmp_path):
+    p = cli("robot=oracle", "sender=closest", "+env.KP=3", cwd=tmp_path, module=module)
+    assert p.returncode == 2 and "error: env.KP is not a config key" in p.stderr, p.stderr[-2000:]
+    assert files_in(tmp_path) == []
+
+
 @pytest.mark.parametrize("override", ["env.K_p=abc", "budget.n_rounds=two", "progress=maybe"])
 def test_wrongly_typed_value_is_rejected_by_the_schema(override):
     from hydra.errors import HydraException
@@ -142,3 +161,48 @@ def test_report_cli_without_runs_exits_2(tmp_path):
     p = cli(str(tmp_path), cwd=tmp_path, module="cppomdp_rl.report")
     assert p.returncode == 2 and "no results.json under" in p.stderr
     assert files_in(tmp_path) == []
+
+
+# ----------------------------------------------------------------------------- output paths
+def run_copy(smoke_run, tmp_path):
+    import shutil
+
+    run_dir, _ = smoke_run("cjcc_muling")
+    copy = tmp_path / "run"
+    shutil.copytree(run_dir, copy)
+    return copy
+
+
+@pytest.mark.parametrize("target", ["results.json", "config.yaml", "figures/new.json"])
+def test_evaluate_refuses_an_out_inside_a_run_folder_and_changes_nothing(smoke_run, tmp_path, target):
+    run = run_copy(smoke_run, tmp_path)
+    before = tree_digest(run)
+    p = cli(f"run_dir={run}", f"out={run / target}", "n_test=4", "overwrite=true", cwd=tmp_path,
+            module="cppomdp_rl.evaluate")
+    assert p.returncode == 2 and "lies inside the run folder" in p.stderr and "out=" in p.stderr, p.stderr[-2000:]
+    assert tree_digest(run) == before
+
+
+@pytest.mark.parametrize("module, out", [("cppomdp_rl.evaluate", "e.json"), ("cppomdp_rl.render", "x.gif")])
+def test_outputs_need_an_existing_folder_and_overwrite_for_an_existing_file(tmp_path, module, out):
+    base = ("robot=oracle", "sender=closest") + (("n_test=4",) if module.endswith("evaluate") else ())
+    p = cli(*base, f"out={tmp_path / 'missing' / out}", cwd=tmp_path, module=module)
+    assert p.returncode == 2 and "does not exist" in p.stderr, p.stderr[-2000:]
+    assert not (tmp_path / "missing").exists()  # refused before any work: no folder made
+    written = tmp_path / (out if module.endswith("evaluate") else "x_0.gif")
+    written.write_text("earlier work")
+    p = cli(*base, f"out={tmp_path / out}", cwd=tmp_path, module=module)
+    assert p.returncode == 2 and "overwrite=true" in p.stderr, p.stderr[-2000:]
+    assert written.read_text() == "earlier work"
+    p = cli(*base, f"out={tmp_path / out}", "overwrite=true", cwd=tmp_path, module=module)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert written.read_bytes() != b"earlier work"
+
+
+def test_evaluate_names_the_key_it_was_given():
+    from cppomdp_rl.evaluate import EvaluateConfig, run
+
+    with pytest.raises(ValueError, match=r"run_dir='outputs/nope' is invalid"):
+        run(EvaluateConfig(run_dir="outputs/nope"))
+    with pytest.raises(ValueError, match=r"^n_test=0 is invalid"):
+        run(EvaluateConfig(n_test=0))

@@ -6,6 +6,8 @@ ties it to the tensor step, which is the reference written op for op after SPEC.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 import torch
 
@@ -119,3 +121,21 @@ def test_an_action_out_of_range_is_an_error_not_a_wild_read(group, value):
     td[group, "action"][1] = value
     with pytest.raises(ValueError, match=rf"\('{group}', 'action'\)={value} is out of range"):
         env.step(td)
+
+
+def test_the_build_is_keyed_by_the_source_and_its_checkout(tmp_path):
+    """One build folder per checkout and source: a second checkout (another path, same bytes) and an
+    edited step.cpp each get a name of their own, so neither rebuilds the other's; the same file
+    keeps its name, so a later run loads the build without compiling."""
+    source = tmp_path / "a" / "step.cpp"
+    source.parent.mkdir()
+    source.write_text("int f() { return 1; }")
+    other = tmp_path / "b" / "step.cpp"
+    other.parent.mkdir()
+    other.write_text(source.read_text())
+    assert fused.build_name(source) == fused.build_name(source)
+    assert fused.build_name(source) != fused.build_name(other)
+    name = fused.build_name(source)
+    source.write_text("int f() { return 2; }")
+    assert fused.build_name(source) != name
+    assert fused.load().__name__ == fused.build_name(Path(fused.__file__).with_name("step.cpp"))

@@ -99,8 +99,11 @@ def test_a_rejected_run_leaves_no_empty_folders(tmp_path):
 def test_a_resume_leaves_no_empty_folders(tmp_path, smoke_run):
     ref_dir, ref = smoke_run("oc_muling")
     run_dir = tmp_path / "run"
-    shutil.copytree(ref_dir, run_dir)  # a finished run: the resume evaluates it again
+    shutil.copytree(ref_dir, run_dir)  # a finished run: the resume says so and changes no file
+    before = tree_digest(run_dir)
     p = cli(f"resume={run_dir}", "progress=false", "threads=1", cwd=tmp_path)
     assert p.returncode == 0, p.stderr[-2000:]
+    assert "is a finished run" in p.stdout and "no file changed" in p.stdout, p.stdout[-2000:]
     assert list(tmp_path.iterdir()) == [run_dir]
+    assert tree_digest(run_dir) == before  # no second TensorBoard file, the same results.json
     assert json.loads((run_dir / "results.json").read_text())["evaluation"] == ref["evaluation"]

@@ -29,10 +29,11 @@ def evaluation_seed(seed: int) -> int:
     return (seed + 1_000_003) % (2**31)
 
 
-def load_run_config(run_dir: Path) -> TrainConfig:
+def load_run_config(run_dir: Path, key: str = "resume") -> TrainConfig:
+    """A run's validated config.yaml; a ValueError naming `key` (the option that gave `run_dir`) without one."""
     path = Path(run_dir) / CONFIG_FILE
     if not path.is_file():
-        raise ValueError(f"resume={str(run_dir)!r} is invalid: no {CONFIG_FILE} in that directory")
+        raise ValueError(f"{key}={str(run_dir)!r} is invalid: no {CONFIG_FILE} in that directory")
     schema = OmegaConf.structured(TrainConfig)
     return validate(OmegaConf.to_object(OmegaConf.merge(schema, OmegaConf.load(path))))
 
@@ -90,6 +91,9 @@ def run_experiment(cfg: TrainConfig, run_dir: Path) -> dict:
     if resume:
         run_dir = Path(cfg.resume)
         saved = load_run_config(run_dir)  # validated before anything is written
+        if (run_dir / "results.json").is_file():  # written last: the run is finished
+            print(f"{run_dir} is a finished run (results.json): nothing to resume, no file changed")
+            return json.loads((run_dir / "results.json").read_text())
         for key in RESUME_OVERRIDES:
             setattr(saved, key, getattr(cfg, key))
         cfg = saved

@@ -3,8 +3,9 @@
 `CPPOMDPEnv(backend="fused")` runs each slot as two C++ loops over the grids instead of ~150
 tensor ops (docs/performance.md, "Environment throughput"); `backend="torch"` is the tensor step, which runs
 on any device; `backend="auto"` (the default) takes the fused step on the CPU when it builds.
-The first build takes ~45 s on a 2-core CPU (a C++ compiler and ninja are needed) and is cached
-by torch in TORCH_EXTENSIONS_DIR (default ~/.cache/torch_extensions).
+The first build takes ~45 s on a 2-core CPU (a C++ compiler and ninja are needed; a line on stderr
+says so) and is cached by torch in TORCH_EXTENSIONS_DIR (default ~/.cache/torch_extensions), in a
+folder of its own per checkout and source (`build_name`).
 """
 
 from __future__ import annotations
@@ -38,9 +39,16 @@ def load():
             finally:
                 log.setLevel(level)
 
+            source = Path(__file__).with_name("step.cpp")
+            name = build_name(source)
+            from torch.utils.cpp_extension import _get_build_directory
+
+            if not list(Path(_get_build_directory(name, verbose=False)).glob(f"{name}*.so")):
+                print(f"building the fused C++ step {name} (once per checkout and source, ~45 s)", file=sys.stderr,
+                      flush=True)
             _module = build(
-                name="cppomdp_fused_step",
-                sources=[str(Path(__file__).with_name("step.cpp"))],
+                name=name,
+                sources=[str(source)],
                 # No fused multiply-add: the float32 rewards must round exactly as the tensor step's.
                 # -fopenmp: at::parallel_for is inline OpenMP code, serial without it; the libgomp.so.1
                 # it links against is the one torch has already loaded (same soname), not a second one.
@@ -53,6 +61,17 @@ def load():
     if _module is None:
         raise RuntimeError(f"the fused CPU step could not be built: {_error}") from _error
     return _module
+
+
+def build_name(source: Path) -> str:
+    """The extension's name, and so its build folder under TORCH_EXTENSIONS_DIR: keyed by the source's
+    bytes and its path. torch's build folder is per name, and its ninja file names the source path, so
+    two checkouts sharing one name rebuilt it in turn whenever the other had built last; keyed by
+    both, each checkout builds once, and an edited step.cpp builds anew."""
+    import hashlib
+
+    digest = hashlib.sha256(source.read_bytes() + str(source.resolve()).encode()).hexdigest()[:12]
+    return f"cppomdp_fused_step_{digest}"
 
 
 def supports(scenario_cls, channel_cls, link=None) -> bool:

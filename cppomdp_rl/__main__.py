@@ -9,6 +9,7 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
+from .cli import quiet_torchrl
 from .config import register_configs, to_dataclass
 
 register_configs()
@@ -31,7 +32,7 @@ def _drop_if_empty(path: Path) -> None:
 def _interrupted(message: str, run_dir: Path) -> None:
     hint = (f"\nresume with: python -m cppomdp_rl resume={run_dir}"
             if (run_dir / "checkpoints" / "last.pt").is_file() else "")
-    print(f"interrupted: {message}{hint}", file=sys.stderr)
+    print(f"\ninterrupted: {message}{hint}", file=sys.stderr)  # below the progress bar's line, not on it
     sys.exit(130)
 
 
@@ -42,6 +43,7 @@ def main(cfg: DictConfig) -> float:
     from .training.run import check_resume_overrides, run_experiment
     from .training.trainer import Interrupted
 
+    quiet_torchrl()
     hydra_dir = Path(HydraConfig.get().runtime.output_dir)
     out = hydra_dir
     try:

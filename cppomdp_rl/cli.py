@@ -8,6 +8,14 @@ from typing import Callable
 from omegaconf import OmegaConf
 
 
+def quiet_torchrl() -> None:
+    """TorchRL logs an INFO line, with raw ANSI colours, each time a replay storage is allocated: noise
+    in a run's output and in a redirected log. Its warnings still show."""
+    import logging
+
+    logging.getLogger("torchrl").setLevel(logging.WARNING)
+
+
 def run_cli(run: Callable, cfg, interrupted: str) -> None:
     """`run(cfg as a dataclass)`; a ValueError or CheckpointError exits 2 naming the problem, and a
     KeyboardInterrupt exits 130 with `interrupted` instead of a traceback."""
@@ -15,6 +23,7 @@ def run_cli(run: Callable, cfg, interrupted: str) -> None:
 
     from .config import reject_unknown_keys
 
+    quiet_torchrl()
     try:
         reject_unknown_keys(cfg)
         run(OmegaConf.to_object(cfg))

@@ -67,8 +67,8 @@ MUTANTS = {
 }
 
 
-def run(name: str, timeout: float) -> tuple[bool, float]:
-    """(caught, seconds): the mutant planted, its tests run, the file restored."""
+def run(name: str, timeout: float) -> tuple[bool, float, str]:
+    """(caught, seconds, the first failing test): the mutant planted, its tests run, the file restored."""
     file, old, new, tests = MUTANTS[name]
     path = ROOT / file
     original = path.read_bytes()
@@ -82,7 +82,9 @@ def run(name: str, timeout: float) -> tuple[bool, float]:
                               cwd=ROOT, capture_output=True, text=True, timeout=timeout)
     finally:
         path.write_bytes(original)
-    return proc.returncode != 0, time.perf_counter() - t0
+    failed = next((line.split(" ", 1)[1].split(" - ")[0] for line in proc.stdout.splitlines()
+                   if line.startswith("FAILED ")), "")
+    return proc.returncode != 0, time.perf_counter() - t0, failed
 
 
 def main(argv=None) -> int:
@@ -101,8 +103,9 @@ def main(argv=None) -> int:
         return 0
     survived = []
     for n in names:
-        caught, seconds = run(n, a.timeout)
-        print(f"{n:26s} {'caught' if caught else 'SURVIVED':8s} {seconds:6.0f} s  ({' '.join(MUTANTS[n][3])})", flush=True)
+        caught, seconds, failed = run(n, a.timeout)
+        print(f"{n:26s} {'caught' if caught else 'SURVIVED':8s} {seconds:6.0f} s  {failed or ' '.join(MUTANTS[n][3])}",
+              flush=True)
         survived += [] if caught else [n]
     print(f"{len(names) - len(survived)} of {len(names)} mutants caught" + (f"; survived: {survived}" if survived else ""))
     return 1 if survived else 0

@@ -93,6 +93,7 @@ def test_cli_run_djcc_muling(tmp_path, smoke_run):
     p = cli("+experiment=djcc_muling", "budget=smoke", "progress=false", f"hydra.run.dir={run_dir}", cwd=tmp_path)
     assert p.returncode == 0, p.stderr[-3000:]
     out = p.stdout
+    assert "\x1b[" not in out + p.stderr and "Initialized LazyTensorStorage" not in out  # no TorchRL INFO lines
     assert re.search(r"djcc_muling: N_step median \d+ \(mean [\d.]+\), success [\d.]+%; oracle planner median \d+", out)
     assert f"results:     {run_dir / 'results.json'}" in out
     assert f"figures:     {run_dir / 'figures'}" in out

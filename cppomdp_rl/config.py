@@ -85,7 +85,7 @@ class TrainConfig:
     sensors: DQNConfig = field(default_factory=DQNConfig)
     study: StudyConfig = field(default_factory=StudyConfig)
     resume: Optional[str] = None  # a run directory to continue from its last checkpoint
-    progress: bool = True  # console progress bar; false (studies, background runs): a line per checkpoint
+    progress: bool = True  # console progress bar; false (studies, background runs): a line per 5 % of a phase
     figures: bool = True
     threads: int = 0  # torch intra-op threads; 0 keeps torch's default
     # The simulator's step: "fused" (C++ loops, CPU only), "torch" (tensor ops, any device) or

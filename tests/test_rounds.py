@@ -107,7 +107,7 @@ def test_without_the_bar_a_line_per_checkpoint(progress, tmp_path, capsys, monke
     if progress:
         assert lines == []
         return
-    assert len(lines) == saves.count(False) > len(trainer.phases)  # one per chunk's checkpoint
+    assert len(lines) == saves.count(False) > len(trainer.phases)  # smoke: every chunk is >= 5 % of its phase
     ends = [line for line in lines if ", phase done" in line]
     assert [line.split(":")[0] for line in ends] == [p.tag for p in trainer.phases]
     for phase, line in zip(trainer.phases, ends):
@@ -115,6 +115,20 @@ def test_without_the_bar_a_line_per_checkpoint(progress, tmp_path, capsys, monke
         assert line.startswith(f"{phase.tag}: {rec['episodes']} / {phase.episodes} episodes, "
                                f"{rec['wall_s'] / 60:.1f} min, phase done; N_step mean ")
     assert all("min left" in line for line in lines if line not in ends)
+
+
+def test_without_the_bar_short_chunks_print_a_line_every_5_percent(tmp_path, capsys):
+    """A checkpoint after every episode would print a line each; the log keeps one per 5 % of a
+    phase (at most 20) and the phase's last, and each line still reports the episodes so far."""
+    cfg = smoke_cfg("oc_muling", "figures=false", "progress=false", "budget.robot_episodes=60",
+                    "budget.checkpoint_every=1")
+    trainer = Trainer(cfg, tmp_path)
+    trainer.run()
+    lines = [line for line in capsys.readouterr().out.splitlines() if " episodes, " in line]
+    done = [int(line.split(": ")[1].split(" / ")[0]) for line in lines]
+    assert 2 <= len(lines) <= 21 and lines[-1].split(", ")[-1].startswith("phase done")
+    assert all(b - a >= 3 for a, b in zip(done[:-2], done[1:-1]))  # 5 % of 60 episodes between lines
+    assert done == sorted(done) and done[-1] == trainer.records[0]["episodes"]
 
 
 def test_sensor_phase_has_its_own_collector_shape(tmp_path, monkeypatch):

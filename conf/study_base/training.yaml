@@ -1,7 +1,7 @@
 # @package _global_
 # What every training study shares (a study's own file lists it first in its defaults and may
 # override any key): one torch thread per run, so that two runs share two cores
-# (docs/performance.md, "Threads"); no progress bar, one line per checkpoint instead; one folder per
+# (docs/performance.md, "Threads"); no progress bar, a line per 5 % of a phase instead; one folder per
 # run, <study.runs_dir>/<study.name>/<study.run>; the callback that keeps finished runs, skips them
 # when the sweep is started again and writes the study's page (cppomdp_rl/study.py).
 threads: 1

@@ -235,6 +235,7 @@ class Trainer:
                    desc=f"round {min(phase.round, b.n_rounds)}/{b.n_rounds} {phase.group}"
                    + (" (final)" if phase.round > b.n_rounds else ""))
         rec = self.records[phase.index]
+        printed = self.phase_episodes  # the episodes the last progress line reported
         while self.phase_episodes < phase.episodes:
             chunk = self.phase_episodes // b.checkpoint_every
             target = min(b.checkpoint_every * (chunk + 1), phase.episodes)
@@ -247,10 +248,13 @@ class Trainer:
                 raise Interrupted(f"stopped by a signal; last checkpoint {self.ckpt_dir / 'last.pt'}"
                                   if (self.ckpt_dir / "last.pt").is_file() else
                                   "stopped by a signal before the first checkpoint: nothing to resume")
-            before, self.phase_episodes = self.phase_episodes, done_eps
+            self.phase_episodes = done_eps
             self.save()
-            if not cfg.progress:  # without the bar (studies, long runs in the background): a line per checkpoint
-                print(self.chunk_line(phase, done_eps - before), flush=True)
+            # Without the bar (studies, long runs in the background): a line at a checkpoint once 5 % of
+            # the phase has passed since the last one, and at the phase's end.
+            if not cfg.progress and (done_eps >= phase.episodes or done_eps - printed >= phase.episodes / 20):
+                print(self.chunk_line(phase, done_eps - printed), flush=True)
+                printed = done_eps
             if self.stop_requested:
                 raise Interrupted(f"stopped by a signal; last checkpoint {self.ckpt_dir / 'last.pt'}")
         bar.close()

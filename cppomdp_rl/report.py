@@ -89,10 +89,12 @@ def plot(rows: list[dict], swept: list[str], path: Path) -> None:
     # study of unrelated variants reads as what each variant changes.
     common = {k: Counter(json.dumps(r.get(k)) for r in rows).most_common(1)[0][0] for k in others}
     lines: dict = {}
-    for i, r in enumerate(rows):
+    for r in rows:
         label = ", ".join([r["experiment"], *(f"{k}={r.get(k)}" for k in others
                                               if len(others) == 1 or json.dumps(r.get(k)) != common[k])])
-        x = r[x_key] if x_key else i
+        # No numeric key: each setting is one point at its own place (its seeds averaged there), not
+        # runs strung along a continuous axis
+        x = r[x_key] if x_key else list(dict.fromkeys(lines) | {label: None}).index(label)
         lines.setdefault(label, {}).setdefault(x, []).append(r)
     panels = [("n_step_p50", "$N_{step}$ median (bars: 25th–75th)"), ("transmissions_per_comm_slot",
               "transmissions / comm slot"), ("collisions_per_comm_slot", "collisions / comm slot")]
@@ -112,7 +114,9 @@ def plot(rows: list[dict], swept: list[str], path: Path) -> None:
             else:
                 ax.plot(xs, y, marker="o", label=label)
     for ax, (_, ylabel) in zip(axes, panels):
-        ax.set_xlabel(x_key or "run")
+        ax.set_xlabel(x_key or "setting (legend)")
+        if not x_key:
+            ax.set_xticks(range(len(lines)))
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
     handles, labels = axes[0].get_legend_handles_labels()

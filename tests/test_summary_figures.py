@@ -111,3 +111,38 @@ def test_summary_writes_the_pooled_figures(tmp_path, curves, capsys):
     expected = ["heatmaps_blocks.png", "heatmaps_visits.png", "n_step_boxplots.png"]
     assert pngs == sorted(expected + ["training_curves.png"] * curves)
     assert ("0 of 12 runs kept training_curves.npz" in capsys.readouterr().out) != curves
+
+
+def test_a_runs_figures_show_a_box_at_K_and_a_one_point_curve(tmp_path):
+    """At the smoke budget every test episode may hit K = 100 and the curve may hold one window:
+    the median is also a marker (a box of one value has no height) and a lone point is drawn."""
+    import numpy as np
+
+    from cppomdp_rl.training import figures
+
+    fig = figures.boxplot({"CJCC": [100] * 16, "oracle planner": list(range(20, 36))}, tmp_path / "b.png", "t")
+    ax = fig.axes[0]
+    markers = [line for line in ax.lines if line.get_marker() == "o"]
+    assert len(markers) == 1 and list(markers[0].get_ydata()) == [100.0, 27.5]
+    assert ax.get_ylim()[1] > 100  # the box at K is inside the axes, not on their edge
+    fig = figures.training_curve([("r1_robot", {"episode": [16], "mean": [90.0], "p25": [80.0], "p75": [100.0]})],
+                                 tmp_path / "c.png", "t")
+    line = fig.axes[0].lines[0]
+    assert line.get_marker() == "o" and np.array_equal(line.get_ydata(), [90.0])
+
+
+def test_report_puts_each_setting_at_one_place_with_its_seeds_averaged(tmp_path, monkeypatch):
+    """No numeric swept key: two seeds of one setting are one point, not two runs joined by a line."""
+    import matplotlib.pyplot as plt
+
+    from cppomdp_rl import report
+
+    rows = [{"experiment": "cc_debris", "seed": s, "n_step_p50": m, "n_step_p25": m - 5, "n_step_p75": m + 5,
+             "transmissions_per_comm_slot": 1.0, "collisions_per_comm_slot": 0.0} for s, m in ((0, 40), (1, 50))]
+    rows.append({**rows[0], "experiment": "rc_debris", "n_step_p50": 60, "n_step_p25": 55, "n_step_p75": 65})
+    saved = {}
+    monkeypatch.setattr(plt.Figure, "savefig", lambda self, *a, **k: saved.setdefault("fig", self))
+    report.plot(rows, ["experiment", "seed"], tmp_path / "report.png")
+    ax = saved["fig"].axes[0]
+    points = {c.get_label(): c.lines[0].get_xydata().tolist() for c in ax.containers}
+    assert points == {"cc_debris": [[0.0, 45.0]], "rc_debris": [[1.0, 60.0]]}, points

@@ -18,6 +18,12 @@ def boxplot(series: dict[str, list[float]], path: Path, title: str) -> plt.Figur
     ax.boxplot(list(series.values()), whis=(5, 95), showfliers=False, medianprops={"color": "white", "lw": 2},
                patch_artist=True, boxprops={"facecolor": "#3b6ea5"})
     ax.set_xticks(range(1, len(series) + 1), list(series.keys()))
+    # The median also as a marker: a box of one value (every episode at K, say) has no height, and its
+    # white median line alone would vanish
+    medians = [float(np.median(v)) if len(v) else np.nan for v in series.values()]
+    ax.plot(range(1, len(series) + 1), medians, **SEED_MARKER)
+    top = max((max(v) for v in series.values() if len(v)), default=1)
+    ax.set_ylim(0, top * 1.06 + 1)
     ax.set_ylabel("$N_{step}$")
     ax.set_title(title)
     ax.grid(axis="y", alpha=0.3)
@@ -50,7 +56,7 @@ def training_curve(curves: list[tuple[str, dict]], path: Path, title: str) -> pl
         if not c["episode"]:
             continue
         x = np.asarray(c["episode"]) + offset
-        ax.plot(x, c["mean"], lw=1.2, label=tag)
+        ax.plot(x, c["mean"], lw=1.2, label=tag, marker="o" if len(x) < 3 else None, ms=4)  # a point shows
         ax.fill_between(x, c["p25"], c["p75"], alpha=0.25)
         offset = x[-1]
         ax.axvline(offset, color="grey", lw=0.5, alpha=0.5)

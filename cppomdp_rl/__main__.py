@@ -86,4 +86,6 @@ def main(cfg: DictConfig) -> float:
 
 
 if __name__ == "__main__":
-    main()
+    from .cli import hydra_entry
+
+    hydra_entry(main)

@@ -1,4 +1,5 @@
-"""What the command lines share: a known error exits 2 with its message, Ctrl-C exits 130."""
+"""What the command lines share: a refused input exits 2 with `error: <message>`, Hydra's own
+config errors included; a crash keeps its traceback and exits 1; Ctrl-C exits 130."""
 
 from __future__ import annotations
 
@@ -6,6 +7,39 @@ import sys
 from typing import Callable
 
 from omegaconf import OmegaConf
+
+
+def hydra_entry(main: Callable) -> None:
+    """Calls a `@hydra.main` function so that a config Hydra refuses (a misspelt key, a wrong type, an
+    unknown group option, a bad override) exits 2 with `error: <message>` like the project's own
+    checks, not 1 with a hint about HYDRA_FULL_ERROR, so that a script can tell a bad config from a
+    crash. Hydra reports its errors itself unless HYDRA_FULL_ERROR=1, which makes it raise them; set
+    here, and a user's own HYDRA_FULL_ERROR=1 keeps every traceback."""
+    import os
+
+    from hydra.errors import CompactHydraException, HydraException
+    from omegaconf.errors import OmegaConfBaseException
+
+    before = os.environ.get("HYDRA_FULL_ERROR")
+    wants_traces = before == "1"
+    os.environ["HYDRA_FULL_ERROR"] = "1"
+    try:
+        main()
+    except (CompactHydraException, OmegaConfBaseException, HydraException) as e:
+        if wants_traces or not isinstance(e, (CompactHydraException, OmegaConfBaseException)):
+            raise
+        message = str(e)
+        if e.__cause__ is not None and str(e.__cause__) not in message:
+            message += f"\n{e.__cause__}"
+        # Hydra's hint for a misspelt key is to add it with '+', which the schema refuses as well
+        message = "\n".join(line for line in message.splitlines() if not line.startswith("To append to your config"))
+        print(f"error: {message}", file=sys.stderr)
+        sys.exit(2)
+    finally:
+        if before is None:
+            os.environ.pop("HYDRA_FULL_ERROR", None)
+        else:
+            os.environ["HYDRA_FULL_ERROR"] = before
 
 
 def quiet_torchrl() -> None:

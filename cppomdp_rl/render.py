@@ -410,4 +410,6 @@ def main(cfg) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    from .cli import hydra_entry
+
+    hydra_entry(main)

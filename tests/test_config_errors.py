@@ -33,8 +33,9 @@ def test_budget_overrides_learner_defaults_and_the_command_line_overrides_both()
 def test_misspelt_key_fails_in_hydra_and_writes_nothing(override, key, tmp_path):
     run_dir = tmp_path / "run"
     p = cli(*BASE, override, f"hydra.run.dir={run_dir}", cwd=tmp_path)
-    assert p.returncode != 0
+    assert p.returncode == 2  # Hydra's refusals exit as the project's own do
     err = p.stderr + p.stdout
+    assert err.startswith("error: ") and "HYDRA_FULL_ERROR" not in err and "To append" not in err, err[-2000:]
     assert f"Could not override '{override.split('=')[0]}'" in err and f"Key '{key}' not in" in err, err[-2000:]
     assert not run_dir.exists(), "a run directory was created for a config that cannot run"
     assert files_in(tmp_path) == []
@@ -206,3 +207,36 @@ def test_evaluate_names_the_key_it_was_given():
         run(EvaluateConfig(run_dir="outputs/nope"))
     with pytest.raises(ValueError, match=r"^n_test=0 is invalid"):
         run(EvaluateConfig(n_test=0))
+
+
+@pytest.mark.parametrize("args", [("budget=nope",), ("env.K_p=abc",), ("+experiment=cc_debris",)])
+def test_every_refused_config_exits_2_with_one_message_style(args, tmp_path):
+    """An unknown group option, a wrongly typed value, a group chosen twice: Hydra's own refusals,
+    in the project's format (exit 2, `error: ...`, no traceback)."""
+    p = cli(*BASE, *args, cwd=tmp_path)
+    assert p.returncode == 2 and p.stderr.startswith("error: ") and "Traceback" not in p.stderr, p.stderr[-2000:]
+    assert files_in(tmp_path) == []
+
+
+def test_a_crash_keeps_its_traceback_and_another_exit_code(monkeypatch):
+    """hydra_entry turns only config refusals into exit 2; anything else propagates (Python: exit 1
+    with the traceback), and a user's HYDRA_FULL_ERROR=1 keeps the config errors' traceback too."""
+    from hydra.errors import ConfigCompositionException
+
+    from cppomdp_rl.cli import hydra_entry
+
+    def crash():
+        raise RuntimeError("a bug")
+
+    def refused():
+        raise ConfigCompositionException("Could not find 'budget/nope'")
+
+    monkeypatch.delenv("HYDRA_FULL_ERROR", raising=False)
+    with pytest.raises(RuntimeError, match="a bug"):
+        hydra_entry(crash)
+    with pytest.raises(SystemExit) as e:
+        hydra_entry(refused)
+    assert e.value.code == 2
+    monkeypatch.setenv("HYDRA_FULL_ERROR", "1")
+    with pytest.raises(ConfigCompositionException):
+        hydra_entry(refused)

@@ -91,9 +91,6 @@ def run_experiment(cfg: TrainConfig, run_dir: Path) -> dict:
     if resume:
         run_dir = Path(cfg.resume)
         saved = load_run_config(run_dir)  # validated before anything is written
-        if (run_dir / "results.json").is_file():  # written last: the run is finished
-            print(f"{run_dir} is a finished run (results.json): nothing to resume, no file changed")
-            return json.loads((run_dir / "results.json").read_text())
         for key in RESUME_OVERRIDES:
             setattr(saved, key, getattr(cfg, key))
         cfg = saved
@@ -112,6 +109,9 @@ def train_and_evaluate(cfg: TrainConfig, run_dir: Path, resume: bool) -> dict:
     trainer = Trainer(cfg, run_dir)
     if state is not None:
         trainer.load(state, last)  # checks that it is this run's checkpoint, before anything is written
+        if (run_dir / "results.json").is_file():  # written last: the run is finished
+            print(f"{run_dir} is a finished run (results.json): nothing to resume, no file changed")
+            return json.loads((run_dir / "results.json").read_text())
         print(f"resuming {run_dir} at phase {trainer.phase_index + 1}/{len(trainer.phases)}, "
               f"episode {trainer.phase_episodes}"
               + ("" if not trainer.carried or trainer.carried[-1]["exact"] else

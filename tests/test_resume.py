@@ -70,6 +70,30 @@ def test_resume_in_process_matches_uninterrupted(stop_after_chunk, tmp_path, mon
     assert_same_outcome(run_dir, ref_dir, ref)
 
 
+def test_a_prioritized_replay_run_resumes_exactly(tmp_path, monkeypatch, smoke_run):
+    """TorchRL's PrioritizedSampler draws from numpy's global generator, which no checkpoint holds:
+    seeded at every chunk, a run stopped after its first chunk resumes to the uninterrupted results."""
+    overrides = ("robot.prioritized=true", "budget.robot_episodes=24")
+    ref_dir, ref = smoke_run("cc_muling", *overrides)
+    cfg = smoke_cfg("cc_muling", *overrides)
+    original = Trainer.run_chunk
+
+    def run_chunk(self, *args, **kwargs):
+        out = original(self, *args, **kwargs)
+        self.stop_requested = True
+        return out
+
+    monkeypatch.setattr(Trainer, "run_chunk", run_chunk)
+    with pytest.raises(Interrupted, match="last checkpoint"):
+        run_experiment(cfg, tmp_path / "run")
+    monkeypatch.setattr(Trainer, "run_chunk", original)
+    import numpy as np
+
+    np.random.seed(12345)  # whatever the generator holds now, the resumed chunk reseeds it
+    run_experiment(dataclasses.replace(cfg, resume=str(tmp_path / "run")), tmp_path / "unused")
+    assert_same_outcome(tmp_path / "run", ref_dir, ref)
+
+
 @pytest.mark.parametrize("signal_at_batch", [18, 36])  # mid robot phase 1, mid the final robot phase
 def test_resume_after_signal_mid_chunk_matches_uninterrupted(signal_at_batch, tmp_path, monkeypatch, smoke_run):
     """A real SIGINT lands inside a chunk, while the collector is running."""

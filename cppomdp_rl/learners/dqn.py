@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Optional
 
+import numpy as np
 import torch
 from tensordict import TensorDict, TensorDictBase
 from tensordict.nn import TensorDictModule, TensorDictSequential
@@ -338,7 +339,24 @@ class DQNLearner:
         }
         if with_buffer:
             state["buffer"] = self.buffer.state_dict()
+            if self.cfg.prioritized:
+                state["buffer"]["_sampler"] = self._priorities()
         return state
+
+    def _priorities(self) -> dict:
+        """The prioritized sampler's state as tensors. TorchRL's own holds its C++ segment trees,
+        which a checkpoint loaded with weights_only cannot hold; the trees are rebuilt from these."""
+        s, n = self.buffer._sampler, len(self.buffer.storage)
+        values = torch.as_tensor(s._sum_tree[np.arange(n)], dtype=torch.float32) if n else torch.zeros(0)
+        return {"priorities": values, "max_priority": tuple(torch.as_tensor(v) for v in s._max_priority)}
+
+    def _load_priorities(self, saved: dict) -> None:
+        s, values = self.buffer._sampler, saved["priorities"].numpy()
+        idx = np.arange(values.size)
+        if values.size:
+            s._sum_tree.update(idx, values)
+            s._min_tree.update(idx, values)
+        s._max_priority = saved["max_priority"]
 
     def load_state_dict(self, state: dict):
         self.loss.load_state_dict(state["loss"])
@@ -348,7 +366,13 @@ class DQNLearner:
         if hasattr(self.updater, "counter"):
             self.updater.counter = state["updater_counter"]
         if "buffer" in state:
-            self.buffer.load_state_dict(state["buffer"])
+            buffer = dict(state["buffer"])
+            if self.cfg.prioritized:  # the sampler's own state comes from its tensors (state_dict)
+                saved = buffer.pop("_sampler")
+                buffer["_sampler"] = self.buffer._sampler.state_dict()
+            self.buffer.load_state_dict(buffer)
+            if self.cfg.prioritized:
+                self._load_priorities(saved)
 
     def policy_state_dict(self) -> dict:
         return self.greedy.state_dict()

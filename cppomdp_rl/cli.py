@@ -17,7 +17,7 @@ def hydra_entry(main: Callable) -> None:
     here, and a user's own HYDRA_FULL_ERROR=1 keeps every traceback."""
     import os
 
-    from hydra.errors import CompactHydraException, HydraException
+    from hydra.errors import CompactHydraException
     from omegaconf.errors import OmegaConfBaseException
 
     before = os.environ.get("HYDRA_FULL_ERROR")
@@ -25,8 +25,8 @@ def hydra_entry(main: Callable) -> None:
     os.environ["HYDRA_FULL_ERROR"] = "1"
     try:
         main()
-    except (CompactHydraException, OmegaConfBaseException, HydraException) as e:
-        if wants_traces or not isinstance(e, (CompactHydraException, OmegaConfBaseException)):
+    except (CompactHydraException, OmegaConfBaseException) as e:
+        if wants_traces:
             raise
         message = str(e)
         if e.__cause__ is not None and str(e.__cause__) not in message:

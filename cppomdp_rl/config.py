@@ -51,6 +51,10 @@ class BudgetConfig:
     sensor_frames_per_env: int = 0
     checkpoint_every: int = 500  # episodes between checkpoints within a phase
     eval_envs: int = 500  # grids used by the evaluation
+    # Greedy test episodes after every checkpoint (0: none): the learning curve of N_step and
+    # success against episodes and training time (results.json phases[i].curve), on the run's test
+    # grids; its time is left out of the training time and it draws from no training generator.
+    curve_n_test: int = 0
 
     def collector_shape(self, group: str) -> tuple[int, int]:
         """(grids, steps per grid) of one collector batch in a `group` phase."""

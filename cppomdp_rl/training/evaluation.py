@@ -18,6 +18,11 @@ from ..envs import CPPOMDPEnv, EnvConfig
 PERCENTILES = (5, 25, 50, 75, 95)
 
 
+def evaluation_seed(seed: int) -> int:
+    """The seed of a run's test grids: they differ from every training chunk's (trainer.chunk_seed)."""
+    return (seed + 1_000_003) % (2**31)
+
+
 def block_information(by_robot: torch.Tensor) -> float | None:
     """I(R; D) / H(R) of the deliveries' joint counts [robot's block R, delivered block D]: what the
     delivered block says about where the robot is. 1 when D names R (CC), 0 when D ignores R (one

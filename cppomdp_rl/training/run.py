@@ -17,16 +17,11 @@ from omegaconf import OmegaConf
 from ..config import TrainConfig, validate
 from ..machine import cpu_name, native_bf16, resolve_precision
 from . import checkpoint, figures
-from .evaluation import evaluate
+from .evaluation import evaluate, evaluation_seed
 from .trainer import Trainer, curve
 
 CONFIG_FILE = "config.yaml"
 RESUME_OVERRIDES = ("threads", "progress")  # cannot change what a run computes: a resume may set them
-
-
-def evaluation_seed(seed: int) -> int:
-    """The seed of a run's test grids: they differ from every training chunk's (trainer.chunk_seed)."""
-    return (seed + 1_000_003) % (2**31)
 
 
 def load_run_config(run_dir: Path, key: str = "resume") -> TrainConfig:

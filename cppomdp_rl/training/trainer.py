@@ -29,6 +29,7 @@ from ..learners.dqn import DQNLearner, make_learner
 from ..machine import resolve_precision
 from ..strategies import strategy_of
 from . import checkpoint
+from .evaluation import evaluate, evaluation_seed
 from .rounds import Phase, schedule
 
 FORMAT = 2  # 2: the run's identity, the training time so far and a checksum (checkpoint.py)
@@ -67,6 +68,7 @@ class ResumableTensorboardLogger(TensorboardLogger):
 LATER_DEFAULTS = {f"{g}.{k}": v for g in ("robot", "sensors")
                   for k, v in (("learner", "independent"), ("credit", "window"), ("mixing_embed_dim", 32))}
 LATER_DEFAULTS["compile"] = False
+LATER_DEFAULTS["budget.curve_n_test"] = 0
 
 
 def run_identity(cfg: TrainConfig) -> dict:
@@ -249,6 +251,8 @@ class Trainer:
                                   if (self.ckpt_dir / "last.pt").is_file() else
                                   "stopped by a signal before the first checkpoint: nothing to resume")
             self.phase_episodes = done_eps
+            if b.curve_n_test:
+                self.curve_point(phase, rec)
             self.save()
             # Without the bar (studies, long runs in the background): a line at a checkpoint once 5 % of
             # the phase has passed since the last one, and at the phase's end.
@@ -258,6 +262,21 @@ class Trainer:
             if self.stop_requested:
                 raise Interrupted(f"stopped by a signal; last checkpoint {self.ckpt_dir / 'last.pt'}")
         bar.close()
+
+    def curve_point(self, phase: Phase, rec: dict) -> None:
+        """One point of the learning curve: the team's greedy N_step and success on the run's test
+        grids after this chunk. Its time does not count as training, and torch's generator is
+        forked, so the training trajectory is the one a run without the curve follows."""
+        self._tick()
+        seed = evaluation_seed(self.cfg.seed)
+        with torch.random.fork_rng(devices=[]):
+            out = evaluate(self.cfg.env, self.learners["robot"].greedy, self.sender_for(phase, seed),
+                           self.cfg.budget.curve_n_test, self.cfg.budget.eval_envs, seed, self.cfg.device,
+                           self.cfg.env_backend)
+        rec.setdefault("curve", []).append({
+            "episodes": self.phase_episodes, "train_wall_s": self.train_wall_s, "phase_wall_s": rec["wall_s"], **{k: out[k] for k in ("n_step_mean", "n_step_p50",
+                                                                             "success_rate")}})
+        self._clock = time.perf_counter()
 
     def chunk_line(self, phase: Phase, new_episodes: int) -> str:
         """Where a phase stands after a checkpoint: episodes, wall time, the rest at the phase's rate

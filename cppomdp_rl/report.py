@@ -163,9 +163,11 @@ def write(root: Path, md: bool = True) -> tuple[list[dict], list[str]]:
 
 def write_study(name: str, root: Path, page: Path | None) -> None:
     """A study's report.csv and report.png in `root` (its kept runs), and its page (cppomdp_rl/study_page.py)."""
+    from .study_curves import write_figure
     from .study_page import study_page
 
     write(root, md=False)
+    write_figure(root)  # where the runs have learning curves (budget.curve_n_test)
     if page is not None:
         page.parent.mkdir(parents=True, exist_ok=True)
         page.write_text(study_page(name, root, page))

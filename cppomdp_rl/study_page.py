@@ -13,6 +13,7 @@ import os
 from dataclasses import asdict
 from pathlib import Path
 
+from . import study_curves
 from .report import flatten
 
 CONF = Path(__file__).resolve().parent.parent / "conf"
@@ -135,6 +136,8 @@ def study_page(name: str, root: Path, page: Path) -> str:
         lines += ["", "Settings with several seeds, pooled (IQM of N_step and success with 95 % stratified "
                   "bootstrap intervals, cppomdp_rl/seed_stats.py):", "", *pooled(several, K)]
     lines.append("")
+    figure = root / study_curves.FIGURE
+    lines += study_curves.section(root, rel(figure, page) if figure.is_file() else None)
     if (root / "report.png").is_file():
         lines += [f"![N_step, transmissions and collisions per communication slot]({rel(root / 'report.png', page)})",
                   ""]

@@ -1,10 +1,10 @@
-# Two commands do all set-up on a fresh machine: `make run` and `make test`.
+# Two commands do all set-up on a fresh machine: `make run` and `make test` (`make test-all`: every tier).
 PY_BASE ?= python3
 VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: run test bench reproduce install clean
+.PHONY: run test test-all bench reproduce install clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PY_BASE) -m venv $(VENV)
@@ -17,7 +17,13 @@ install: $(STAMP)
 run: $(STAMP)
 	$(PY) -m cppomdp_rl +experiment=cjcc_debris
 
-test: $(STAMP)
+# The tiers: pyproject.toml's markers, docs/testing.md.
+QUICK := not slow and not e2e and not results
+
+test: $(STAMP)  # unit and quick integration tests
+	$(PY) -m pytest tests -m "$(QUICK)"
+
+test-all: $(STAMP)  # every test, every tier (what CI runs)
 	$(PY) -m pytest tests
 
 bench: $(STAMP)

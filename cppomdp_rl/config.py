@@ -72,6 +72,8 @@ class StudyConfig:
     results_dir: str = "experiments/results"  # finished runs are kept in <results_dir>/<name>/<run>
     # stopped runs packed without replay buffers (training/carry.py) wait in <stopped_dir>/<name>/<run>
     stopped_dir: str = "experiments/stopped"
+    # a kept run keeps its greedy policies (checkpoints/policy.pt); false: results only (docs/results_policy.md)
+    keep_policies: bool = True
     page: Optional[str] = "docs/results"  # the study's generated page, <page>/<name>.md; null: none
     # 'module:function' called with the study's results folder after its page (reproduce: the paper's table)
     summary: Optional[str] = None

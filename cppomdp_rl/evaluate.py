@@ -68,7 +68,13 @@ def load_run(run_dir: Path, device: str = "cpu"):
 
     cfg = load_run_config(run_dir, key="run_dir")
     cfg.device = device
-    state = checkpoint.load(Path(run_dir) / "checkpoints" / "policy.pt", allow_unchecked=True)  # committed runs predate checksums
+    policy = Path(run_dir) / "checkpoints" / "policy.pt"
+    if not policy.is_file() and (Path(run_dir) / "results.json").is_file():
+        raise checkpoint.CheckpointError(
+            f"{run_dir} holds a finished run's results but not its policies ({policy}): a run kept without "
+            "weights; its training folder (<study.runs_dir>/<study>/<run>) has them, or train it again "
+            "(docs/results_policy.md)")
+    state = checkpoint.load(policy, allow_unchecked=True)  # committed runs predate checksums
     groups = ("robot", "sensors") if cfg.strategy.learn_sensors else ("robot",)
     import torch
 

@@ -10,7 +10,8 @@ experiment and its overrides each.
 
 Each run trains in `<study.runs_dir>/<name>/<run>/` (checkpoints with replay buffers, TensorBoard:
 not for the repository). When the sweep ends, `StudyCallback` keeps every finished run's small
-artefacts in `<study.results_dir>/<name>/<run>/` and writes the study's report there and its
+artefacts in `<study.results_dir>/<name>/<run>/` (with its greedy policies unless the study sets
+`study.keep_policies: false`, docs/results_policy.md) and writes the study's report there and its
 page, `<study.page>/<name>.md` (cppomdp_rl/report.py), then calls the study's own summary, if it
 names one (`study.summary`: the reproduction's table and figures, cppomdp_rl/reproduction.py), and
 adds an entry to its PROVENANCE.md: when, the command, the commit, the machine, the runs it kept.
@@ -126,17 +127,21 @@ def set_aside_unstarted(run_dir: Path) -> None:
         print(f"{run_dir} had no checkpoint: moved to {aside}, starting afresh", flush=True)
 
 
-def keep(run_dir: Path, dest: Path) -> None:
+def keep(run_dir: Path, dest: Path, policies: bool = True) -> None:
     """The small artefacts of a finished run, for the repository: no replay-buffer checkpoint and
-    no TensorBoard log. Written beside `dest` and renamed into place, so a kept run is whole."""
+    no TensorBoard log; with `policies`, its greedy policies (checkpoints/policy.pt) and its own
+    figures, without them its results only (docs/results_policy.md). Written beside `dest` and
+    renamed into place, so a kept run is whole."""
     tmp = dest.with_name(f".{dest.name}.keeping")
     shutil.rmtree(tmp, ignore_errors=True)
-    (tmp / "checkpoints").mkdir(parents=True)
+    tmp.mkdir(parents=True)
     for f in KEPT_FILES:
         if (run_dir / f).is_file():
             shutil.copy2(run_dir / f, tmp / f)
-    shutil.copy2(run_dir / "checkpoints" / "policy.pt", tmp / "checkpoints" / "policy.pt")
-    if (run_dir / "figures").is_dir():
+    if policies:
+        (tmp / "checkpoints").mkdir()
+        shutil.copy2(run_dir / "checkpoints" / "policy.pt", tmp / "checkpoints" / "policy.pt")
+    if policies and (run_dir / "figures").is_dir():
         shutil.copytree(run_dir / "figures", tmp / "figures")
     if dest.exists():
         shutil.rmtree(dest)
@@ -153,12 +158,17 @@ def summary_function(spec: str):
     return fn if callable(fn) else None
 
 
-def study_summary(name: str) -> Optional[str]:
-    """The `study.summary` that conf/study/<name>.yaml sets, or None."""
+def study_setting(name: str, key: str, default: Any = None) -> Any:
+    """The `study.<key>` that conf/study/<name>.yaml sets, or `default`."""
     from omegaconf import OmegaConf
 
     path = Path(__file__).resolve().parent.parent / "conf" / "study" / f"{name}.yaml"
-    return OmegaConf.load(path).get("study", {}).get("summary") if path.is_file() else None
+    return OmegaConf.load(path).get("study", {}).get(key, default) if path.is_file() else default
+
+
+def study_summary(name: str) -> Optional[str]:
+    """The `study.summary` that conf/study/<name>.yaml sets, or None."""
+    return study_setting(name, "summary")
 
 
 def add_provenance(out: Path, kept: list[str], command: Optional[str] = None, what: str = "runs kept") -> None:
@@ -189,17 +199,20 @@ def write_outputs(name: str, out: Path, page_dir: Optional[Path], summary: Optio
 
 def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Path],
             summary: Optional[str] = None, command: Optional[str] = None,
-            stopped_root: Optional[Path] = None) -> list[str]:
+            stopped_root: Optional[Path] = None, keep_policies: Optional[bool] = None) -> list[str]:
     """Keeps the study's finished runs that are not kept yet, then writes its report and page and
     calls its `summary` function. Returns the names of the runs it kept. A kept run's packed copy in
-    `stopped_root/<name>/` (if given) is removed: it is finished."""
+    `stopped_root/<name>/` (if given) is removed: it is finished. `keep_policies` None: the
+    `study.keep_policies` of conf/study/<name>.yaml (default true)."""
+    if keep_policies is None:
+        keep_policies = bool(study_setting(name, "keep_policies", True))
     out = results_dir / name
     newly = []
     for results in sorted((runs_dir / name).glob("*/results.json")):
         run = results.parent
         if not (out / run.name / "results.json").is_file():
             out.mkdir(parents=True, exist_ok=True)
-            keep(run, out / run.name)
+            keep(run, out / run.name, policies=keep_policies)
             newly.append(run.name)
         if stopped_root is not None and (stopped_root / name / run.name).is_dir():
             shutil.rmtree(stopped_root / name / run.name)
@@ -239,9 +252,9 @@ class StudyCallback(Callback):
         if s.name is None:
             return
         newly = collect(s.name, Path(s.runs_dir), Path(s.results_dir), Path(s.page) if s.page else None,
-                        s.summary, stopped_root=Path(s.stopped_dir))
+                        s.summary, stopped_root=Path(s.stopped_dir), keep_policies=s.get("keep_policies", True))
         print(f"study {s.name}: kept {len(newly)} new run(s) in {Path(s.results_dir) / s.name}"
               + (f"; page {Path(s.page) / (s.name + '.md')}" if s.page else ""))
 
 
-__all__ = ["plan", "keep", "collect", "pack_stopped", "stopped_dir", "write_outputs", "summary_function", "study_summary", "add_provenance", "differences", "disagreement", "set_aside_unstarted", "StudyCallback"]
+__all__ = ["plan", "keep", "collect", "pack_stopped", "stopped_dir", "write_outputs", "summary_function", "study_summary", "study_setting", "add_provenance", "differences", "disagreement", "set_aside_unstarted", "StudyCallback"]

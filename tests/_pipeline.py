@@ -103,3 +103,23 @@ def assert_same_weights(a: dict, b: dict) -> None:
         assert a[group].keys() == b[group].keys(), group
         for k in a[group]:
             assert torch.equal(a[group][k], b[group][k]), f"{group}.{k} differs"
+
+
+def stop_after_first_chunk(cfg, run_dir: Path, monkeypatch) -> None:
+    """Runs `cfg` in `run_dir` and stops it, as a SIGINT would, after its first chunk's checkpoint."""
+    import pytest
+
+    from cppomdp_rl.training.run import run_experiment
+    from cppomdp_rl.training.trainer import Interrupted, Trainer
+
+    original = Trainer.run_chunk
+
+    def run_chunk(self, *args, **kwargs):
+        out = original(self, *args, **kwargs)
+        self.stop_requested = True
+        return out
+
+    monkeypatch.setattr(Trainer, "run_chunk", run_chunk)
+    with pytest.raises(Interrupted, match="last checkpoint"):
+        run_experiment(cfg, run_dir)
+    monkeypatch.setattr(Trainer, "run_chunk", original)

@@ -78,6 +78,7 @@ def test_bad_arguments_are_named():
         evaluate(env.cfg, "planner", make_sender("closest", env.cfg), 4, 2, seed=0)
 
 
+@pytest.mark.e2e
 def test_evaluate_puts_the_planner_beside_a_runs_learned_sender(smoke_run):
     run_dir, _ = smoke_run("cjcc_muling")
     learned = run(EvaluateConfig(run_dir=str(run_dir), n_test=40, num_envs=40, seed=2))

@@ -1,6 +1,7 @@
 """`python -m cppomdp_rl.bench.training --budget <name>`: one row per phase type with the budget's
 own learner settings, and a projection of each strategy's whole run from those rows."""
 
+import pytest
 import json
 from pathlib import Path
 
@@ -40,6 +41,7 @@ def test_sensor_learner_bench_runs_each_variant_on_the_same_batches(tmp_path):
     assert len({round(f) for f in frames}) == 1 and all(row["ms_per_sensor_episode"] > 0 for row in rows.values())
 
 
+@pytest.mark.results
 def test_committed_paper_bench_is_the_paper_budget_and_matches_docs():
     """experiments/bench/training_paper.json (docs/performance.md's Table II rows) was written by
     `--budget paper` with the budget's own learner settings, and performance.md quotes its rows."""

@@ -16,6 +16,8 @@ from cppomdp_rl.training import carry, checkpoint
 from cppomdp_rl.training.run import run_experiment
 from cppomdp_rl.training.trainer import Interrupted, Trainer
 
+pytestmark = pytest.mark.e2e
+
 
 def stopped_run(run_dir, stop_after_chunk: int, monkeypatch):
     """A smoke run of EXPERIMENT stopped (as by SIGINT) after its `stop_after_chunk`-th chunk."""

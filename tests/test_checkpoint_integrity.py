@@ -46,6 +46,7 @@ def biggest_weight(state: dict) -> torch.Tensor:
                key=torch.numel)
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("n_bytes", [1, 64])
 def test_a_garbled_tensor_in_policy_pt_is_detected(n_bytes, tmp_path, smoke_run):
     run_dir = tmp_path / "run"
@@ -63,6 +64,7 @@ def test_a_garbled_tensor_in_policy_pt_is_detected(n_bytes, tmp_path, smoke_run)
     assert "Traceback" not in p.stderr and tree_digest(run_dir) == before
 
 
+@pytest.mark.e2e
 def test_a_garbled_tensor_in_last_pt_stops_the_resume(tmp_path, smoke_run):
     run_dir = tmp_path / "run"
     shutil.copytree(smoke_run("cjcc_muling")[0], run_dir)
@@ -75,6 +77,7 @@ def test_a_garbled_tensor_in_last_pt_stops_the_resume(tmp_path, smoke_run):
     assert tree_digest(run_dir) == before
 
 
+@pytest.mark.results
 def test_a_checkpoint_without_checksum_is_accepted_only_where_allowed(tmp_path):
     committed = COMMITTED / "checkpoints" / "policy.pt"  # written before checksums
     assert checkpoint.CHECKSUM not in torch.load(committed, weights_only=True)
@@ -98,6 +101,7 @@ def test_the_checksum_covers_values_as_well_as_tensors(tmp_path):
     assert got.keys() == state.keys() and torch.equal(got["w"], state["w"]) and got["eps"] == 0.25
 
 
+@pytest.mark.e2e
 def test_a_checkpoint_holds_no_uninitialised_replay_rows():
     trainer = Trainer(smoke_cfg("cc_muling"), Path("/nonexistent"))  # nothing is written: state() only
     buffer = trainer.learners["robot"].buffer

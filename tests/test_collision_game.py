@@ -42,6 +42,7 @@ def test_shared_holders_see_the_block_everywhere_and_bad_keys_are_named():
         CollisionGame().buoy_rewards(torch.zeros(1, 2, dtype=torch.long), torch.ones(1, 2, dtype=torch.bool), "team")
 
 
+@pytest.mark.results
 def test_committed_page_is_what_the_study_writes():
     results = json.loads(study.RESULTS.read_text())
     assert study.PAGE.read_text() == study.page(results), "stale: run `python experiments/collision_game.py --page`"
@@ -49,6 +50,7 @@ def test_committed_page_is_what_the_study_writes():
         {(n, h, eta, eps, b) for n, h, eta, eps, _, b, _ in study.CASES}
 
 
+@pytest.mark.results
 def test_a_committed_row_comes_out_again():
     """The two-buoy shared-holder VDN row at seed 0: training is deterministic for a seed, up to the
     CPU's float kernels, so the greedy schedule must be the committed one."""

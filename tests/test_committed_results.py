@@ -10,6 +10,8 @@ import pytest
 
 from cppomdp_rl.evaluate import EvaluateConfig, run
 
+pytestmark = pytest.mark.results
+
 RESULTS = Path(__file__).resolve().parents[1] / "experiments" / "results"
 
 

@@ -29,6 +29,7 @@ def test_budget_overrides_learner_defaults_and_the_command_line_overrides_both()
 
 
 # ----------------------------------------------------------------------------- misspelt keys
+@pytest.mark.e2e
 @pytest.mark.parametrize("override,key", [("env.KP=3", "KP"), ("budget.robot_episode=5", "robot_episode")])
 def test_misspelt_key_fails_in_hydra_and_writes_nothing(override, key, tmp_path):
     run_dir = tmp_path / "run"
@@ -41,6 +42,7 @@ def test_misspelt_key_fails_in_hydra_and_writes_nothing(override, key, tmp_path)
     assert files_in(tmp_path) == []
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("override,key", [("+env.KP=3", "env.KP"), ("+budget.robot_episode=5", "budget.robot_episode"),
                                           ("+colour=red", "colour"), ("+env.link.pp=0.1", "env.link.pp")])
 def test_a_key_added_with_plus_is_refused_naming_it_and_writes_nothing(override, key, tmp_path):
@@ -53,6 +55,7 @@ def test_a_key_added_with_plus_is_refused_naming_it_and_writes_nothing(override,
     assert not run_dir.exists() and files_in(tmp_path) == []
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("module", ["cppomdp_rl.evaluate", "cppomdp_rl.render"])
 def test_the_evaluate_and_render_clis_refuse_a_plus_key_too(module, tmp_path):
     p = cli("robot=oracle", "sender=closest", "+env.KP=3", cwd=tmp_path, module=module)
@@ -70,6 +73,7 @@ def test_wrongly_typed_value_is_rejected_by_the_schema(override):
 
 
 # ----------------------------------------------------------------------------- out-of-range values
+@pytest.mark.e2e
 @pytest.mark.parametrize("override", ["env.K_p=0", "env.eta=-1", "budget.n_test=0", "robot.lr=-1", "strategy.sender=foo"])
 def test_out_of_range_value_exits_2_naming_the_key(override, tmp_path):
     key, value = override.split("=")
@@ -109,6 +113,7 @@ def test_validation_happens_before_anything_is_written(tmp_path):
     assert files_in(tmp_path) == []
 
 
+@pytest.mark.e2e
 def test_resume_without_config_fails_clearly(tmp_path):
     target = tmp_path / "not_a_run"
     target.mkdir()
@@ -121,6 +126,7 @@ def test_resume_without_config_fails_clearly(tmp_path):
 
 
 # ----------------------------------------------------------------------------- evaluate and report CLIs
+@pytest.mark.e2e
 def test_evaluate_cli_on_a_finished_run_reproduces_its_evaluation(tmp_path, smoke_run):
     run_dir, result = smoke_run("cjcc_muling")
     before = tree_digest(run_dir)
@@ -139,6 +145,7 @@ def test_evaluate_cli_on_a_finished_run_reproduces_its_evaluation(tmp_path, smok
     assert files_in(tmp_path) == ["eval.json"]
 
 
+@pytest.mark.e2e
 def test_report_cli_finds_the_swept_key(tmp_path):
     root = tmp_path / "sweep"
     for i, k_p in enumerate((3, 5)):
@@ -158,6 +165,7 @@ def test_report_cli_finds_the_swept_key(tmp_path):
     assert (root / "report.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.e2e
 def test_report_cli_without_runs_exits_2(tmp_path):
     p = cli(str(tmp_path), cwd=tmp_path, module="cppomdp_rl.report")
     assert p.returncode == 2 and "no results.json under" in p.stderr
@@ -174,6 +182,7 @@ def run_copy(smoke_run, tmp_path):
     return copy
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("target", ["results.json", "config.yaml", "figures/new.json"])
 def test_evaluate_refuses_an_out_inside_a_run_folder_and_changes_nothing(smoke_run, tmp_path, target):
     run = run_copy(smoke_run, tmp_path)
@@ -184,6 +193,7 @@ def test_evaluate_refuses_an_out_inside_a_run_folder_and_changes_nothing(smoke_r
     assert tree_digest(run) == before
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("module, out", [("cppomdp_rl.evaluate", "e.json"), ("cppomdp_rl.render", "x.gif")])
 def test_outputs_need_an_existing_folder_and_overwrite_for_an_existing_file(tmp_path, module, out):
     base = ("robot=oracle", "sender=closest") + (("n_test=4",) if module.endswith("evaluate") else ())

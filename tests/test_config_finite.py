@@ -91,6 +91,7 @@ def test_a_cuda_device_the_machine_lacks_is_refused(device, monkeypatch):
 CUDA = torch.cuda.is_available()
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("setting", ["env.drift_power=inf", "env.rho=inf", "env.eta=inf", f"seed={2**64}",
                                      pytest.param("device=cuda", marks=pytest.mark.skipif(CUDA, reason="has CUDA"))])
 def test_the_cli_refuses_before_writing_anything(setting, tmp_path):
@@ -103,6 +104,7 @@ def test_the_cli_refuses_before_writing_anything(setting, tmp_path):
     assert not run_dir.exists() and files_in(tmp_path) == []
 
 
+@pytest.mark.e2e
 @pytest.mark.skipif(CUDA, reason="this machine has CUDA")
 def test_evaluate_refuses_a_missing_cuda_device(tmp_path):
     out = tmp_path / "eval.json"

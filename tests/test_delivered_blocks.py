@@ -10,6 +10,8 @@ import numpy as np
 import pytest
 from _helpers import experiment_script
 
+pytestmark = pytest.mark.e2e
+
 delivered_blocks = experiment_script("delivered_blocks")
 
 

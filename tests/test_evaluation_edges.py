@@ -18,6 +18,7 @@ from cppomdp_rl.senders import make_sender
 from cppomdp_rl.training.evaluation import evaluate
 
 
+@pytest.mark.e2e
 def test_sigint_during_a_runs_evaluation_exits_130_without_a_traceback(tmp_path):
     run_dir = tmp_path / "run"
     policy = run_dir / "checkpoints" / "policy.pt"  # written just before the evaluation starts
@@ -31,6 +32,7 @@ def test_sigint_during_a_runs_evaluation_exits_130_without_a_traceback(tmp_path)
     assert not (run_dir / "results.json").exists()
 
 
+@pytest.mark.e2e
 def test_sigint_during_the_evaluate_cli_exits_130_without_a_traceback(tmp_path, monkeypatch, capsys):
     from cppomdp_rl import evaluate as evaluate_cli
     from cppomdp_rl.training import evaluation

@@ -23,6 +23,7 @@ def study(*extra: str, root: Path):
                cwd=REPO, module="cppomdp_rl.evaluate")  # cwd: the CJCC rows name the committed runs
 
 
+@pytest.mark.e2e
 def test_belief_planner_study_end_to_end_then_evaluates_nothing(tmp_path):
     p = study("+study/belief_planner=cjcc_s0,cc,oc_oracle_drift32", root=tmp_path)
     assert p.returncode == 0, p.stderr[-3000:]
@@ -74,6 +75,7 @@ def test_a_study_row_needs_its_label_and_a_folder_name():
         run(EvaluateConfig(n_test=1, num_envs=1, study=EvaluationStudyConfig(name="x", variant="a/b", information="CC")))
 
 
+@pytest.mark.results
 def test_committed_page_and_table_are_what_the_rows_generate(tmp_path):
     out = REPO / "experiments" / "results" / STUDY
     if not (out / "rows").is_dir():

@@ -14,6 +14,8 @@ from _pipeline import EVAL_KEYS, EXPERIMENTS, JCC, RUN_OUTPUTS, assert_same_weig
 
 from cppomdp_rl.training.run import load_run_config
 
+pytestmark = pytest.mark.e2e
+
 CHANNEL = {"cjcc": "centralized", "djcc": "distributed", "cc": "centralized", "rc": "centralized", "oc": "oracle"}
 PNG = b"\x89PNG\r\n\x1a\n"
 

@@ -23,6 +23,7 @@ def test_auto_precision_follows_the_cpus_native_bf16(monkeypatch, flags, expecte
     assert machine.resolve_precision("fp32", "cpu") == "fp32" and machine.resolve_precision("bf16", "cpu") == "bf16"
 
 
+@pytest.mark.e2e
 def test_a_run_writes_auto_precision_resolved_and_records_the_machine(tmp_path, monkeypatch):
     from cppomdp_rl.training.run import run_experiment
 

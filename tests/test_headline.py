@@ -10,6 +10,8 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "experiments"))
 import headline  # noqa: E402
 
+pytestmark = pytest.mark.results
+
 
 def test_committed_headline_table_is_up_to_date():
     assert headline.main(["--check"]) == 0, "run python experiments/headline.py and commit the result"

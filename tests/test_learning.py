@@ -4,6 +4,7 @@ learned median N_step 14-27 against the random robot's 100 over seeds 0-4 when i
 
 from __future__ import annotations
 
+import pytest
 import json
 
 import numpy as np
@@ -13,6 +14,8 @@ from cppomdp_rl.planners import RandomRobot
 from cppomdp_rl.training import checkpoint
 from cppomdp_rl.training.evaluation import evaluate
 from cppomdp_rl.training.run import run_experiment
+
+pytestmark = pytest.mark.slow
 
 OVERRIDES = (
     "+experiment=oc_muling", "progress=false", "figures=false", "seed=0",

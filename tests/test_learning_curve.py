@@ -9,6 +9,8 @@ from _pipeline import assert_same_weights, policy_weights, smoke_cfg
 from cppomdp_rl.training.run import run_experiment
 from cppomdp_rl.training.trainer import Interrupted, Trainer
 
+pytestmark = pytest.mark.e2e
+
 EXPERIMENT = "cjcc_muling"  # robot and sensor phases, two chunks each on smoke
 
 

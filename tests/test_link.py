@@ -203,6 +203,7 @@ def test_the_link_counters_reach_the_evaluation():
     assert out["link_delayed"] == out["link_deliveries"] - out["link_lost"]
 
 
+@pytest.mark.e2e
 def test_a_run_over_a_lossy_delayed_link_trains_and_reports_it(smoke_run):
     run_dir, result = smoke_run("cjcc_debris", "link=gilbert_elliott", "env.link.delay=2", "figures=false")
     ev = result["evaluation"]

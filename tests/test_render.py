@@ -132,6 +132,7 @@ def test_a_collision_slot_is_marked(tmp_path):
     assert red_pixels(panel[k + 1]) > 50 and red_pixels(panel[0]) == 0
 
 
+@pytest.mark.e2e
 def test_errors_name_the_key(tmp_path):
     for args, key in ((["out=ep.png"], "out="), (["episodes=0"], "episodes="), (["robot=nobody"], "robot="),
                       (["skip=-1"], "skip="), (["sender=nobody"], "sender=")):
@@ -153,6 +154,7 @@ def video_frames(run_dir):
     return iio.imread(image.encoded_image_string, index=None, extension=".gif")
 
 
+@pytest.mark.e2e
 def test_the_run_logs_one_test_episode_as_a_tensorboard_video(smoke_run):
     from cppomdp_rl.evaluate import load_run
 
@@ -167,12 +169,14 @@ def test_the_run_logs_one_test_episode_as_a_tensorboard_video(smoke_run):
     assert frames.shape[1:] == (144, 384, 3)
 
 
+@pytest.mark.e2e
 def test_no_video_without_figures(smoke_run):
     run_dir, _ = smoke_run("oc_debris", "figures=false")
     assert (run_dir / "tensorboard").is_dir() and video_frames(run_dir) is None
     assert not (run_dir / "figures").exists()
 
 
+@pytest.mark.results
 def test_the_readme_gifs_are_committed_small_and_decode():
     from pathlib import Path
 

@@ -60,6 +60,7 @@ def test_oracle_planner_row_is_measured_on_n_test_at_seed_0_only():
     assert compose_cfg("+study=paper_budget", "+study/reproduce=cjcc_muling").budget.robot_episodes == 100_000
 
 
+@pytest.mark.e2e
 def test_one_setting_end_to_end_then_nothing_trains(tmp_path):
     args = ("-m", "+study=reproduce", "+study/reproduce=cc_debris", "seed=0", "budget=smoke", "study.runs_dir=runs",
             "study.results_dir=results", "study.page=pages")

@@ -10,11 +10,14 @@ import shutil
 import signal
 
 import pytest
-from _pipeline import assert_same_weights, cli, files_in, interrupt_when, policy_weights, smoke_cfg, tree_digest
+from _pipeline import (assert_same_weights, cli, files_in, interrupt_when, policy_weights, smoke_cfg,
+                       stop_after_first_chunk, tree_digest)
 
 from cppomdp_rl.training import checkpoint
 from cppomdp_rl.training.run import run_experiment
 from cppomdp_rl.training.trainer import Interrupted, Trainer
+
+pytestmark = pytest.mark.e2e
 
 EXPERIMENT = "cjcc_muling"  # three phases, two learning groups, two chunks per phase on smoke
 
@@ -76,17 +79,7 @@ def test_a_prioritized_replay_run_resumes_exactly(tmp_path, monkeypatch, smoke_r
     overrides = ("robot.prioritized=true", "budget.robot_episodes=24")
     ref_dir, ref = smoke_run("cc_muling", *overrides)
     cfg = smoke_cfg("cc_muling", *overrides)
-    original = Trainer.run_chunk
-
-    def run_chunk(self, *args, **kwargs):
-        out = original(self, *args, **kwargs)
-        self.stop_requested = True
-        return out
-
-    monkeypatch.setattr(Trainer, "run_chunk", run_chunk)
-    with pytest.raises(Interrupted, match="last checkpoint"):
-        run_experiment(cfg, tmp_path / "run")
-    monkeypatch.setattr(Trainer, "run_chunk", original)
+    stop_after_first_chunk(cfg, tmp_path / "run", monkeypatch)
     import numpy as np
 
     np.random.seed(12345)  # whatever the generator holds now, the resumed chunk reseeds it

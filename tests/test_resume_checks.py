@@ -22,6 +22,8 @@ from cppomdp_rl.training import checkpoint
 from cppomdp_rl.training.run import check_resume_overrides, run_experiment
 from cppomdp_rl.training.trainer import Interrupted, Trainer, run_identity
 
+pytestmark = pytest.mark.e2e
+
 
 def copy_run(src, dst):
     shutil.copytree(src, dst)

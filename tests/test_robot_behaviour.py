@@ -10,6 +10,8 @@ import pytest
 from cppomdp_rl.training import checkpoint
 from _helpers import experiment_script
 
+pytestmark = pytest.mark.e2e
+
 robot_behaviour = experiment_script("robot_behaviour")
 
 

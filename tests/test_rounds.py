@@ -52,6 +52,7 @@ def same(a: dict, b: dict) -> bool:
     return a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("experiment", ["cjcc_muling", "djcc_debris"])
 def test_only_the_phase_group_changes(experiment, tmp_path, monkeypatch):
     cfg = smoke_cfg(experiment, "figures=false")
@@ -89,6 +90,7 @@ def test_only_the_phase_group_changes(experiment, tmp_path, monkeypatch):
     assert later.sender is trainer.learners["sensors"].greedy
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("progress", [False, True])
 def test_without_the_bar_a_line_per_checkpoint(progress, tmp_path, capsys, monkeypatch):
     """Studies and background runs have no progress bar: each checkpoint prints where its phase
@@ -117,6 +119,7 @@ def test_without_the_bar_a_line_per_checkpoint(progress, tmp_path, capsys, monke
     assert all("min left" in line for line in lines if line not in ends)
 
 
+@pytest.mark.e2e
 def test_without_the_bar_short_chunks_print_a_line_every_5_percent(tmp_path, capsys):
     """A checkpoint after every episode would print a line each; the log keeps one per 5 % of a
     phase (at most 20) and the phase's last, and each line still reports the episodes so far."""
@@ -131,6 +134,7 @@ def test_without_the_bar_short_chunks_print_a_line_every_5_percent(tmp_path, cap
     assert done == sorted(done) and done[-1] == trainer.records[0]["episodes"]
 
 
+@pytest.mark.e2e
 def test_sensor_phase_has_its_own_collector_shape(tmp_path, monkeypatch):
     """budget.sensor_num_envs / sensor_frames_per_env shape the sensor phase's collector only."""
     cfg = smoke_cfg("cjcc_muling", "figures=false", "budget.sensor_num_envs=3", "budget.sensor_frames_per_env=5")

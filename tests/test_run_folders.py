@@ -21,6 +21,8 @@ from omegaconf import OmegaConf
 
 from cppomdp_rl.training.run import run_experiment
 
+pytestmark = pytest.mark.e2e
+
 QUICK = ("+experiment=oc_debris", "budget=smoke", "progress=false", "threads=1", "budget.robot_episodes=8")
 
 

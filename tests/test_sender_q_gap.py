@@ -10,6 +10,8 @@ import pytest
 from cppomdp_rl.training import checkpoint
 from _helpers import experiment_script
 
+pytestmark = pytest.mark.e2e
+
 sender_q_gap = experiment_script("sender_q_gap")
 
 

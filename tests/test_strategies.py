@@ -44,6 +44,7 @@ def test_a_free_choice_within_the_strategy_is_kept():
     assert set(STRATEGIES) == {"cjcc", "djcc", "cc", "rc", "oc"}
 
 
+@pytest.mark.e2e
 def test_the_cli_refuses_a_mislabelled_run_and_writes_nothing(tmp_path):
     run_dir = tmp_path / "run"
     p = cli("+experiment=cjcc_muling", "env.channel=distributed", "budget=smoke", "progress=false",

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from _pipeline import cli, compose_cfg, tree_digest
 
-from cppomdp_rl.study import disagreement, plan
+from cppomdp_rl.study import disagreement, plan, study_setting
 from cppomdp_rl.study_page import study_page
 
 REPO = Path(__file__).resolve().parent.parent
@@ -22,6 +22,7 @@ SMOKE = ("budget=smoke", "+study/kp_eta=cjcc", "env.K_p=2", "study.runs_dir=runs
 study_cfg = compose_cfg  # the validated config `python -m cppomdp_rl <overrides>` runs
 
 
+@pytest.mark.e2e
 def test_kp_eta_smoke_study_end_to_end_then_trains_nothing(tmp_path):
     p = cli("-m", "+study=kp_eta", *SMOKE, cwd=tmp_path, timeout=600)
     assert p.returncode == 0, p.stderr[-3000:]
@@ -119,6 +120,7 @@ def test_every_variant_composes_validates_and_is_named_by_its_file(study):
     assert len(runs) == len(list((REPO / "conf" / "study" / study).glob("*.yaml")))  # a folder each
 
 
+@pytest.mark.results
 @pytest.mark.parametrize("study", [s for s in STUDIES if (REPO / "experiments" / "results" / s).is_dir()])
 def test_committed_study_page_is_what_report_generates(study):
     root, page = REPO / "experiments" / "results" / study, REPO / "docs" / "results" / f"{study}.md"
@@ -173,6 +175,7 @@ def first_job(study: str) -> list[str]:
     return out
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("study", [s for s in STUDIES if s not in ("kp_eta", "reproduce")])  # those two: above,
 def test_each_study_runs_its_first_job_end_to_end_at_the_smoke_budget(tmp_path, study):  # and test_reproduce.py
     p = cli("-m", f"+study={study}", *first_job(study), "budget=smoke", "budget.robot_episodes=16",
@@ -180,6 +183,7 @@ def test_each_study_runs_its_first_job_end_to_end_at_the_smoke_budget(tmp_path, 
             "study.page=pages", cwd=tmp_path, timeout=900)
     assert p.returncode == 0, p.stderr[-3000:]
     kept = [d for d in (tmp_path / "results" / study).iterdir() if (d / "results.json").is_file()]
-    assert len(kept) == 1 and (kept[0] / "checkpoints" / "policy.pt").is_file(), kept
+    weights = study_setting(study, "keep_policies", True)  # docs/results_policy.md
+    assert len(kept) == 1 and (kept[0] / "checkpoints" / "policy.pt").is_file() == weights, kept
     assert (tmp_path / "pages" / f"{study}.md").is_file()
     assert f"runs kept by this call: {kept[0].name}" in (tmp_path / "results" / study / "PROVENANCE.md").read_text()

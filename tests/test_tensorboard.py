@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pytest
 import json
 import math
 import socket
@@ -15,6 +16,8 @@ from pathlib import Path
 import imageio.v3 as iio
 
 from _pipeline import PYTHON, cli_env
+
+pytestmark = pytest.mark.e2e
 
 TENSORBOARD = Path(PYTHON).parent / "tensorboard"
 TAGS = ("r1_robot/loss", "r1_robot/epsilon", "r1_robot/n_step_mean", "r1_robot/success_rate",

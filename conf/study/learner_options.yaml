@@ -13,6 +13,7 @@ defaults:
   - override /budget: paper
 study:
   name: learner_options
+  keep_policies: false  # results only (docs/results_policy.md)
 budget:
   robot_episodes: 20000
   checkpoint_every: 2500

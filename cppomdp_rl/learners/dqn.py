@@ -67,6 +67,19 @@ class DQNConfig:
     priority_beta: float = 0.4
     dueling: bool = False  # robot only: Q = V + A - mean(A) from the trunk's features (Wang et al. 2016)
     layer_norm: bool = False  # robot only: LayerNorm on the trunk's features and in the head
+    # Learning from a planner's demonstrations (DQfD, Hester et al. 2018), robot only; a departure
+    # from the paper's method (docs/fidelity.md). At the start of each robot phase the planner
+    # ("belief": the same information as the robot; "oracle": the true map) plays `demo_episodes`
+    # episodes with the phase's sender into a demonstration buffer that is never overwritten; each
+    # minibatch then takes a `demo_share` of its rows from it, and their loss adds `demo_weight` ×
+    # the large-margin loss max_a [Q(s, a) + margin·(a ≠ a_E)] − Q(s, a_E); demo_pretrain_steps
+    # gradient steps on the demonstrations alone come first, as in DQfD. null: the paper's DQN.
+    demo_planner: Optional[str] = None
+    demo_episodes: int = 1_000
+    demo_share: float = 0.25
+    demo_margin: float = 0.8
+    demo_weight: float = 1.0
+    demo_pretrain_steps: int = 0  # gradient steps on the demonstrations alone before the phase plays
 
     def validate(self, name: str, n_actions: int | None = None) -> "DQNConfig":
         """Range checks; with `n_actions`, also the checks that depend on the group's action count."""
@@ -100,6 +113,20 @@ class DQNConfig:
                 need(not getattr(self, key), key, "False for the sensors (the robot's network only)")
             need(not (self.prioritized and self.learner != "independent"), "prioritized",
                  f"False with learner={self.learner!r} (the mixing loss writes no per-sample priority)")
+        if self.demo_planner is not None:
+            from ..planners import PLANNERS
+
+            need(name == "robot", "demo_planner", "null for the sensors (the planners plan the robot's moves)")
+            need(self.demo_planner in PLANNERS, "demo_planner", f"null or one of {sorted(PLANNERS)}")
+            need(not self.prioritized, "prioritized", "False with demo_planner (a minibatch mixes two buffers)")
+            need(round(self.batch_size * self.demo_share) >= 1, "demo_share",
+                 f"at least one row of batch_size={self.batch_size}")
+        need(isinstance(self.demo_episodes, int) and self.demo_episodes >= 1, "demo_episodes", "an integer >= 1")
+        need(finite_in(self.demo_share, 0, 1, open_lo=True) and self.demo_share < 1, "demo_share", "in (0, 1)")
+        need(finite_in(self.demo_margin, 0, 1e3), "demo_margin", "in [0, 1000]")
+        need(finite_in(self.demo_weight, 0, 1e3), "demo_weight", "in [0, 1000]")
+        need(isinstance(self.demo_pretrain_steps, int) and self.demo_pretrain_steps >= 0, "demo_pretrain_steps",
+             "an integer >= 0")
         if self.dueling or self.layer_norm:
             need(self.network == "tiled", "network", "'tiled' with dueling or layer_norm")
         need(finite_in(self.gamma, 0, 1), "gamma", "in [0, 1]")
@@ -169,12 +196,14 @@ class DQNLearner:
     """The learning machinery of one group; `explore` acts ε-greedily, `greedy` acts greedily."""
 
     def __init__(self, group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.device | str = "cpu",
-                 precision: str = "fp32", compile: bool = False):
+                 precision: str = "fp32", compile: bool = False, demo_capacity: int = 0):
         if group not in GROUPS:
             raise ValueError(f"group={group!r} is unknown: choose one of {GROUPS}")
         if precision not in PRECISIONS:
             raise ValueError(f"precision={precision!r} is invalid: choose one of {PRECISIONS}")
         self.precision, self.compile = precision, compile
+        # Rows the demonstration buffer holds (training/demonstrations.py: capacity); 0: demo_episodes × K.
+        self.demo_capacity = demo_capacity or cfg.demo_episodes * env_cfg.K
         self.group, self.cfg, self.env_cfg, self.device = group, cfg, env_cfg, torch.device(device)
         if group == "robot":
             n_actions, self.shape = 4, ()
@@ -206,13 +235,21 @@ class DQNLearner:
         self.loss = self._make_loss()
         self.updater = self._target_updater()
         self.optim = torch.optim.Adam(self.loss.parameters(), lr=c.lr, foreach=True)
+        # With demonstrations, a minibatch is this buffer's batch_size rows plus n_demo of the planner's.
+        self.n_demo = round(c.batch_size * c.demo_share) if c.demo_planner is not None else 0
         storage = LazyTensorStorage(c.buffer_size, device=self.device)
         if c.prioritized:  # new transitions enter at the highest priority so far; the loss writes "td_error"
             self.buffer = TensorDictPrioritizedReplayBuffer(alpha=c.priority_alpha, beta=c.priority_beta,
                                                             storage=storage, batch_size=c.batch_size,
                                                             priority_key="td_error")
         else:
-            self.buffer = TensorDictReplayBuffer(storage=storage, batch_size=c.batch_size)
+            self.buffer = TensorDictReplayBuffer(storage=storage, batch_size=c.batch_size - self.n_demo)
+        # The planner's transitions (demo_planner), filled by training/demonstrations.py at the start of
+        # each robot phase, in a buffer sized so that they never overwrite each other.
+        self.demos = None
+        if c.demo_planner is not None:
+            self.demos = TensorDictReplayBuffer(storage=LazyTensorStorage(self.demo_capacity, device=self.device),
+                                                batch_size=self.n_demo)
         self.multistep = None
         if c.n_steps > 1:
             g = self.group
@@ -314,22 +351,53 @@ class DQNLearner:
         if len(self.buffer) < max(c.warmup, c.batch_size) or c.updates_per_batch == 0:
             return None
         total = 0.0
-        params = self._value_params()
         for _ in range(c.updates_per_batch):
             sample = self.buffer.sample()
-            loss = self.loss(sample)["loss"]
-            if not torch.isfinite(loss):
-                raise NonFiniteLoss(f"{self.group} DQN loss is {loss.item()} at gradient step {self.grad_steps}")
-            self.optim.zero_grad(set_to_none=True)
-            loss.backward()
-            torch.nn.utils.clip_grad_norm_(params, c.max_grad_norm)
-            self.optim.step()
-            if c.prioritized:
-                self.buffer.update_tensordict_priority(sample)
-            self.updater.step()
-            self.grad_steps += 1
-            total += loss.item()
+            demo = self.demos.sample() if self.n_demo else None
+            total += self._step(sample, demo)
         return total / c.updates_per_batch
+
+    def pretrain(self, steps: int) -> float | None:
+        """`steps` gradient steps on the demonstrations alone (DQfD's pre-training): TD and
+        large-margin loss on batch_size of the planner's transitions each; the mean loss."""
+        total = 0.0
+        for _ in range(steps):
+            total += self._step(None, self.demos.sample(self.cfg.batch_size))
+        return total / steps if steps else None
+
+    def _step(self, sample: TensorDictBase | None, demo: TensorDictBase | None) -> float:
+        """One gradient step: the TD loss on the replay rows and the demonstrations together, plus
+        the large-margin loss on the demonstrations; then the priorities and the target network."""
+        c = self.cfg
+        if demo is not None:
+            keys = self.buffer_keys(demo)
+            rows = demo.select(*keys) if sample is None else torch.cat([sample.select(*keys), demo.select(*keys)])
+        else:
+            rows = sample
+        loss = self.loss(rows)["loss"]
+        if demo is not None:
+            q = self.greedy[0](demo.select(self.keys["observation"]).clone()).get(self.keys["action_value"])
+            loss = loss + c.demo_weight * large_margin_loss(q.float(), demo.get(self.keys["action"]), c.demo_margin)
+        if not torch.isfinite(loss):
+            raise NonFiniteLoss(f"{self.group} DQN loss is {loss.item()} at gradient step {self.grad_steps}")
+        self.optim.zero_grad(set_to_none=True)
+        loss.backward()
+        torch.nn.utils.clip_grad_norm_(self._value_params(), c.max_grad_norm)
+        self.optim.step()
+        if c.prioritized:
+            self.buffer.update_tensordict_priority(rows)
+        self.updater.step()
+        self.grad_steps += 1
+        return loss.item()
+
+    def buffer_keys(self, demo: TensorDictBase) -> list:
+        """The keys of a replay row (what `transitions` writes; the buffers add their own "index")."""
+        return [k for k in demo.keys(True, True) if k != "index"]
+
+    def add_demonstrations(self, batch: TensorDictBase) -> int:
+        data = self.transitions(batch).to(self.device)
+        self.demos.extend(data)
+        return data.numel()
 
     # ------------------------------------------------------------------ state
     def state_dict(self, with_buffer: bool = True) -> dict:
@@ -339,6 +407,8 @@ class DQNLearner:
         }
         if with_buffer:
             state["buffer"] = self.buffer.state_dict()
+            if self.demos is not None:
+                state["demos"] = self.demos.state_dict()
             if self.cfg.prioritized:
                 state["buffer"]["_sampler"] = self._priorities()
         return state
@@ -365,6 +435,8 @@ class DQNLearner:
         self.grad_steps = state["grad_steps"]
         if hasattr(self.updater, "counter"):
             self.updater.counter = state["updater_counter"]
+        if "demos" in state:
+            self.demos.load_state_dict(state["demos"])
         if "buffer" in state:
             buffer = dict(state["buffer"])
             if self.cfg.prioritized:  # the sampler's own state comes from its tensors (state_dict)
@@ -378,15 +450,23 @@ class DQNLearner:
         return self.greedy.state_dict()
 
 
+def large_margin_loss(q: torch.Tensor, expert: torch.Tensor, margin: float) -> torch.Tensor:
+    """DQfD's supervised loss (Hester et al. 2018, eq. 2), mean over rows: max_a [Q(s, a) + margin ·
+    (a ≠ a_E)] − Q(s, a_E). Zero once the demonstrated action leads every other by the margin."""
+    expert = expert.long().unsqueeze(-1)
+    penalty = torch.full_like(q, margin).scatter(-1, expert, 0.0)
+    return ((q + penalty).amax(-1) - q.gather(-1, expert).squeeze(-1)).mean()
+
+
 def make_learner(group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.device | str = "cpu",
-                 precision: str = "fp32", compile: bool = False) -> DQNLearner:
+                 precision: str = "fp32", compile: bool = False, demo_capacity: int = 0) -> DQNLearner:
     """The group's learner: independent DQN, or for the sensors a mixing one (`sensors.learner`)."""
     if group == "sensors" and cfg.learner != "independent":
         from .mixers import MixingLearner
 
         return MixingLearner(group, cfg, env_cfg, device, precision, compile)
-    return DQNLearner(group, cfg, env_cfg, device, precision, compile)
+    return DQNLearner(group, cfg, env_cfg, device, precision, compile, demo_capacity)
 
 
-__all__ = ["DQNConfig", "DQNLearner", "LEARNERS", "greedy_policy", "make_learner", "NonFiniteLoss",
+__all__ = ["DQNConfig", "DQNLearner", "LEARNERS", "greedy_policy", "large_margin_loss", "make_learner", "NonFiniteLoss",
            "WeightedCategorical"]

@@ -28,7 +28,7 @@ from ..envs.sensor_decision_env import SensorDecisionEnv
 from ..learners.dqn import DQNLearner, make_learner
 from ..machine import resolve_precision
 from ..strategies import strategy_of
-from . import checkpoint
+from . import checkpoint, demonstrations
 from .evaluation import evaluate, evaluation_seed
 from .rounds import Phase, schedule
 
@@ -37,7 +37,7 @@ FORMAT = 2  # 2: the run's identity, the training time so far and a checksum (ch
 # that a resume may run with other threads or progress bar, or a config.yaml's evaluation size edited.
 FREE_KEYS = ("resume", "progress", "threads", "figures", "env_backend", "budget.n_test", "budget.planner_n_test",
              "budget.eval_envs", "study.name", "study.run", "study.runs_dir", "study.results_dir", "study.page",
-             "study.stopped_dir")
+             "study.stopped_dir", "study.keep_policies")
 
 
 class Interrupted(RuntimeError):
@@ -69,6 +69,9 @@ LATER_DEFAULTS = {f"{g}.{k}": v for g in ("robot", "sensors")
                   for k, v in (("learner", "independent"), ("credit", "window"), ("mixing_embed_dim", 32))}
 LATER_DEFAULTS["compile"] = False
 LATER_DEFAULTS["budget.curve_n_test"] = 0
+LATER_DEFAULTS.update({f"{g}.{k}": v for g in ("robot", "sensors") for k, v in (
+    ("demo_planner", None), ("demo_episodes", 1_000), ("demo_share", 0.25), ("demo_margin", 0.8),
+    ("demo_weight", 1.0), ("demo_pretrain_steps", 0))})
 
 
 def run_identity(cfg: TrainConfig) -> dict:
@@ -125,7 +128,8 @@ class Trainer:
         torch.manual_seed(cfg.seed)
         self.strategy = strategy_of(cfg)
         precision = resolve_precision(cfg.precision, cfg.device)  # run_experiment resolved it already
-        self.learners = {"robot": make_learner("robot", cfg.robot, cfg.env, self.device, precision, cfg.compile)}
+        self.learners = {"robot": make_learner("robot", cfg.robot, cfg.env, self.device, precision, cfg.compile,
+                                               demonstrations.capacity(cfg))}
         if cfg.strategy.learn_sensors:
             self.learners["sensors"] = make_learner("sensors", cfg.sensors, cfg.env, self.device, precision,
                                                     cfg.compile)
@@ -233,6 +237,8 @@ class Trainer:
                 learner.reset_parameters()
             elif learner.cfg.clear_buffer_each_phase:
                 learner.buffer.empty()
+            if getattr(learner, "demos", None) is not None:  # the planner plays first (DQfD), on the training clock
+                demonstrations.collect(cfg, learner, self.sender_for, phase, self.records[phase.index])
         bar = tqdm(total=phase.episodes, initial=self.phase_episodes, disable=not cfg.progress, dynamic_ncols=True,
                    desc=f"round {min(phase.round, b.n_rounds)}/{b.n_rounds} {phase.group}"
                    + (" (final)" if phase.round > b.n_rounds else ""))

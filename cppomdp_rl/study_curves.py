@@ -3,8 +3,8 @@ against episodes and against training time, seeds side by side.
 
 Runs are grouped by their folder name less the seed (`<experiment>_<variant>_s<seed>`). A group's
 value at a time T is, for each seed, its last checkpoint at or before T of training, then the mean
-over the seeds: what each learner has after the same wall-clock budget of one thread. The times
-are read off the study's own runs (half of, and all of, the shortest run's training time), so
+over the seeds: what each learner has after the same wall-clock budget of one thread (and after
+the same episodes, at its first checkpoint past them). The times are read off the study's own runs (half of, and all of, the shortest run's training time), so
 every run still trains at both and the text depends only on the kept files.
 """
 
@@ -44,9 +44,14 @@ def group_curves(root: Path) -> dict[str, list[dict]]:
 
 
 def value_at(curve: dict, axis: str, x: float) -> tuple[float, float] | None:
-    """(median, success) at the run's last checkpoint with `axis` ≤ x; None before its first."""
-    i = np.searchsorted(curve[axis], x + 1e-9, side="right") - 1
-    return None if i < 0 else (float(curve["median"][i]), float(curve["success"][i]))
+    """(median, success) after a budget x: on "minutes", the run's last checkpoint within x (what
+    that much training time gave); on "episodes", its first checkpoint at or past x (a chunk ends
+    at the first whole batch past its episode count). None where the run has no such checkpoint."""
+    if axis == "minutes":
+        i = np.searchsorted(curve[axis], x + 1e-9, side="right") - 1
+    else:
+        i = int(np.searchsorted(curve[axis], x, side="left"))
+    return None if not 0 <= i < len(curve[axis]) else (float(curve["median"][i]), float(curve["success"][i]))
 
 
 def budgets(groups: dict[str, list[dict]]) -> tuple[list[float], list[int]]:
@@ -75,7 +80,7 @@ def section(root: Path, page_link: str | None) -> list[str]:
     lines = ["## Learning curves", "",
              "The greedy test after every checkpoint (`budget.curve_n_test` episodes on the run's test grids), "
              "as *median N_step · success*, mean over the seeds, at the last checkpoint within each budget of "
-             "training time of one thread, and of episodes. The times are half of and all of the shortest run's "
+             "training time of one thread, and at the first checkpoint past each budget of episodes. The times are half of and all of the shortest run's "
              "training time; episodes per minute is each group's mean training throughput.", "",
              "| group | seeds | episodes / min | " + " | ".join(head) + " |",
              "|---|---|---|" + "---|" * len(head)]

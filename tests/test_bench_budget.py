@@ -1,14 +1,16 @@
 """`python -m cppomdp_rl.bench.training --budget <name>`: one row per phase type with the budget's
 own learner settings, and a projection of each strategy's whole run from those rows."""
 
-import pytest
 import json
 from pathlib import Path
+
+import pytest
 
 from cppomdp_rl.bench.training import budget_config, main
 from cppomdp_rl.training.rounds import schedule
 
 
+@pytest.mark.slow
 def test_budget_bench_rows_and_projection(tmp_path):
     out = tmp_path / "bench.json"
     main(["--budget", "smoke", "--batches", "2", "--ceiling-every", "1", "--out", str(out)])

@@ -219,6 +219,7 @@ def test_evaluate_names_the_key_it_was_given():
         run(EvaluateConfig(n_test=0))
 
 
+@pytest.mark.e2e
 @pytest.mark.parametrize("args", [("budget=nope",), ("env.K_p=abc",), ("+experiment=cc_debris",)])
 def test_every_refused_config_exits_2_with_one_message_style(args, tmp_path):
     """An unknown group option, a wrongly typed value, a group chosen twice: Hydra's own refusals,

@@ -101,7 +101,6 @@ def test_the_margin_teaches_the_demonstrated_action(fixed_planner):
     assert before < 0.9 and agreement() > 0.95
 
 
-@pytest.mark.e2e
 def test_pretraining_on_the_demonstrations_alone_teaches_their_action(fixed_planner):
     cfg, learner, phase, sender_for = demo_setup("robot.batch_size=64", "robot.demo_pretrain_steps=150",
                                                  "robot.demo_weight=5.0")
@@ -122,6 +121,7 @@ def test_pretraining_on_the_demonstrations_alone_teaches_their_action(fixed_plan
     assert any(not torch.equal(before[k], v) for k, v in learner.greedy[0].module.state_dict().items())
 
 
+@pytest.mark.e2e
 def test_a_run_with_demonstrations_resumes_exactly(tmp_path, monkeypatch):
     overrides = ("robot.demo_planner=oracle", "robot.demo_episodes=8", "robot.demo_pretrain_steps=5", "budget.n_test=40",
                  "figures=false")

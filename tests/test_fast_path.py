@@ -94,6 +94,7 @@ def test_flop_count_is_the_layers_arithmetic():
     assert c.flops == 2 * (2 * 5 * 10 * 20)
 
 
+@pytest.mark.slow
 def test_compare_pairs_two_budgets_and_reports_the_roofline(tmp_path):
     from cppomdp_rl.bench.training import main
 

@@ -39,12 +39,12 @@ def tree(d: Path) -> list[str]:
     return sorted(str(p.relative_to(d)) for p in d.rglob("*") if p.is_file())
 
 
-def test_keep_copies_the_policies_only_when_asked(tmp_path):
+def test_keep_copies_the_policies_and_figures_only_when_asked(tmp_path):
     run = fake_run(tmp_path / "runs" / "r")
     study.keep(run, tmp_path / "with")
     study.keep(run, tmp_path / "without", policies=False)
-    results = ["config.yaml", "figures/heatmaps.png", "n_step_test.npy", "results.json", "training_curves.npz"]
-    assert tree(tmp_path / "with") == sorted([*results, "checkpoints/policy.pt"])
+    results = ["config.yaml", "n_step_test.npy", "results.json", "training_curves.npz"]
+    assert tree(tmp_path / "with") == sorted([*results, "checkpoints/policy.pt", "figures/heatmaps.png"])
     assert tree(tmp_path / "without") == results and not (tmp_path / "without" / "checkpoints").exists()
 
 

@@ -4,10 +4,10 @@ learned median N_step 14-27 against the random robot's 100 over seeds 0-4 when i
 
 from __future__ import annotations
 
-import pytest
 import json
 
 import numpy as np
+import pytest
 from _pipeline import compose_cfg
 
 from cppomdp_rl.planners import RandomRobot

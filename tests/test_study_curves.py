@@ -1,5 +1,6 @@
 """A study's learning curves (cppomdp_rl/study_curves.py) read from hand-made results: the value at a
-budget is each seed's last checkpoint within it, averaged over seeds."""
+time budget is each seed's last checkpoint within it, at an episode budget its first checkpoint
+past it, averaged over seeds."""
 
 from __future__ import annotations
 
@@ -45,6 +46,8 @@ def test_a_budget_reads_the_last_checkpoint_within_it(study):
     assert study_curves.value_at(slow, "minutes", 2.0) == (60, 0.6)
     assert study_curves.value_at(slow, "minutes", 5.9) == (40, 0.9)
     assert study_curves.value_at(slow, "episodes", 300) == (35, 0.95)
+    assert study_curves.value_at(slow, "episodes", 250) == (35, 0.95)  # the first checkpoint past 250
+    assert study_curves.value_at(slow, "episodes", 401) is None
 
 
 def test_the_table_compares_at_equal_time_and_at_equal_episodes(study):

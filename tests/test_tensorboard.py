@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import pytest
 import json
 import math
 import socket
@@ -14,6 +13,7 @@ import urllib.request
 from pathlib import Path
 
 import imageio.v3 as iio
+import pytest
 
 from _pipeline import PYTHON, cli_env
 

@@ -203,7 +203,7 @@ class DQNLearner:
             raise ValueError(f"precision={precision!r} is invalid: choose one of {PRECISIONS}")
         self.precision, self.compile = precision, compile
         # Rows the demonstration buffer holds (training/demonstrations.py: capacity); 0: demo_episodes × K.
-        self.demo_capacity = demo_capacity or cfg.demo_episodes * env_cfg.K
+        self.demo_capacity = demo_capacity or (cfg.demo_episodes * env_cfg.K if cfg.demo_planner else 0)
         self.group, self.cfg, self.env_cfg, self.device = group, cfg, env_cfg, torch.device(device)
         if group == "robot":
             n_actions, self.shape = 4, ()

@@ -179,8 +179,8 @@ def first_job(study: str) -> list[str]:
 @pytest.mark.parametrize("study", [s for s in STUDIES if s not in ("kp_eta", "reproduce")])  # those two: above,
 def test_each_study_runs_its_first_job_end_to_end_at_the_smoke_budget(tmp_path, study):  # and test_reproduce.py
     p = cli("-m", f"+study={study}", *first_job(study), "budget=smoke", "budget.robot_episodes=16",
-            "budget.sensor_episodes=16", "budget.n_test=16", "study.runs_dir=runs", "study.results_dir=results",
-            "study.page=pages", cwd=tmp_path, timeout=900)
+            "budget.sensor_episodes=16", "budget.n_test=16", "budget.curve_n_test=16", "robot.demo_episodes=8",
+            "study.runs_dir=runs", "study.results_dir=results", "study.page=pages", cwd=tmp_path, timeout=900)
     assert p.returncode == 0, p.stderr[-3000:]
     kept = [d for d in (tmp_path / "results" / study).iterdir() if (d / "results.json").is_file()]
     weights = study_setting(study, "keep_policies", True)  # docs/results_policy.md

@@ -21,6 +21,6 @@ budget:
 hydra:
   sweeper:
     params:
-      +study/reproduce: cc_muling,rc_muling
+      +experiment: cc_muling,rc_muling
       seed: 0,1,2
       +study/demonstrations: belief,belief_pretrained

@@ -22,6 +22,6 @@ budget:
 hydra:
   sweeper:
     params:
-      +study/reproduce: cc_muling
+      +experiment: cc_muling
       seed: 0,1,2
       +study/learner_options: baseline,prioritized,dueling,layer_norm,n_step3,double,combined

@@ -141,8 +141,8 @@ def keep(run_dir: Path, dest: Path, policies: bool = True) -> None:
     if policies:
         (tmp / "checkpoints").mkdir()
         shutil.copy2(run_dir / "checkpoints" / "policy.pt", tmp / "checkpoints" / "policy.pt")
-    if policies and (run_dir / "figures").is_dir():
-        shutil.copytree(run_dir / "figures", tmp / "figures")
+        if (run_dir / "figures").is_dir():
+            shutil.copytree(run_dir / "figures", tmp / "figures")
     if dest.exists():
         shutil.rmtree(dest)
     tmp.rename(dest)

@@ -237,7 +237,7 @@ class Trainer:
                 learner.reset_parameters()
             elif learner.cfg.clear_buffer_each_phase:
                 learner.buffer.empty()
-            if getattr(learner, "demos", None) is not None:  # the planner plays first (DQfD), on the training clock
+            if learner.demos is not None:  # the planner plays first (DQfD), on the training clock
                 demonstrations.collect(cfg, learner, self.sender_for, phase, self.records[phase.index])
         bar = tqdm(total=phase.episodes, initial=self.phase_episodes, disable=not cfg.progress, dynamic_ncols=True,
                    desc=f"round {min(phase.round, b.n_rounds)}/{b.n_rounds} {phase.group}"

@@ -1,7 +1,7 @@
 # Entry point of `python -m cppomdp_rl`. Pick an experiment (+experiment=djcc_muling) or the
 # groups one by one (scenario=debris strategy=cc budget=smoke); override any key (env.K_p=3).
 defaults:
-  - train_schema          # the typed schema (cppomdp_rl/config.py)
+  - train_schema          # the typed schema (cppomdp_rl/config/schema.py)
   - learner@robot: dqn    # conf/learner/dqn.yaml mirrors cppomdp_rl/learners/dqn.py
   - learner@sensors: dqn
   - scenario: muling
@@ -11,7 +11,7 @@ defaults:
   - override hydra/job_logging: stdout
   - _self_
 
-# Defaults are written once, in the schema (cppomdp_rl/config.py: seed 0, device cpu, env_backend
+# Defaults are written once, in the schema (cppomdp_rl/config/schema.py: seed 0, device cpu, env_backend
 # auto, ...); this file only composes the groups and ties the run's name and channel to them.
 experiment: ${strategy.name}_${env.task}
 env:
@@ -19,7 +19,7 @@ env:
 
 hydra:
   output_subdir: null     # the run writes its own validated config.yaml
-  # ${run_id:} (cppomdp_rl/config.py): a random suffix, so that runs started in the same second get
+  # ${run_id:} (cppomdp_rl/config/schema.py): a random suffix, so that runs started in the same second get
   # folders of their own; a run refuses a folder that holds files (only resume= writes there).
   run:
     dir: outputs/${experiment}/${now:%Y-%m-%d_%H-%M-%S}_${run_id:}

@@ -1,4 +1,4 @@
-# `python -m cppomdp_rl.evaluate`: see cppomdp_rl/evaluate.py. Writes nothing unless out=<file>.
+# `python -m cppomdp_rl.cli.evaluate`: see cppomdp_rl/cli/evaluate.py. Writes nothing unless out=<file>.
 defaults:
   - evaluate_schema
   - override hydra/job_logging: stdout

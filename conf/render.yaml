@@ -1,4 +1,4 @@
-# `python -m cppomdp_rl.render`: see cppomdp_rl/render.py. Writes one GIF or MP4 per episode.
+# `python -m cppomdp_rl.cli.render`: see cppomdp_rl/viz/render.py. Writes one GIF or MP4 per episode.
 defaults:
   - render_schema
   - override hydra/job_logging: stdout

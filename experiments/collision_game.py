@@ -18,7 +18,8 @@ from pathlib import Path
 
 import torch
 
-from cppomdp_rl.envs.collision_game import CollisionGame, train_on_game
+from cppomdp_rl.envs.collision_game import CollisionGame
+from cppomdp_rl.training.collision_game import train_on_game
 from cppomdp_rl.machine import cpu_name
 
 REPO = Path(__file__).resolve().parents[1]

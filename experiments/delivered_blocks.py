@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cppomdp_rl.evaluate import load_run
+from cppomdp_rl.training.load import load_run
 from cppomdp_rl.training.evaluation import evaluate
 from cppomdp_rl.training.run import evaluation_seed
 

@@ -23,7 +23,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from cppomdp_rl.reproduction import PAPER_MEDIAN  # Fig. 6 as the paper's text reports it
+from cppomdp_rl.studies.reproduction import PAPER_MEDIAN  # Fig. 6 as the paper's text reports it
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -104,7 +104,7 @@ def table(leave_out: tuple[str, ...] = ()) -> str:
         "N_step of the greedy test episodes: median [5th–95th percentile], success (finished before "
         "K = 100), seeds pooled. "
         + "; ".join(f"{col[0].upper()}{col[1:]}: {cmd}" for col, _, cmd in budgets)
-        + "; belief planner: `cppomdp_rl.evaluate -m +study=belief_planner`.",
+        + "; belief planner: `cppomdp_rl.cli.evaluate -m +study=belief_planner`.",
         "",
         "| task | setting | paper median | " + " | ".join(col for col, _, _ in budgets)
         + " | belief planner, same information |",

@@ -21,7 +21,7 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 
 from cppomdp_rl.envs import CPPOMDPEnv
 from cppomdp_rl.envs.grid import TARGET
-from cppomdp_rl.evaluate import load_run
+from cppomdp_rl.training.load import load_run
 from cppomdp_rl.planners import PLANNERS
 
 ACTIONS = ("+x", "-x", "+y", "-y")

@@ -19,7 +19,7 @@ from tensordict.nn import TensorDictSequential
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from cppomdp_rl.envs import CPPOMDPEnv
-from cppomdp_rl.evaluate import load_run
+from cppomdp_rl.training.load import load_run
 
 OBS, ACTION, VALUE = ("sensors", "observation"), ("sensors", "action"), ("sensors", "action_value")
 

@@ -27,7 +27,7 @@ def compose_cfg(*overrides: str):
     """The validated `TrainConfig` that `python -m cppomdp_rl <overrides>` would run."""
     from hydra import compose, initialize_config_dir
 
-    from cppomdp_rl.config import register_configs, to_dataclass
+    from cppomdp_rl.studies.config import register_configs, to_dataclass
 
     register_configs()
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):

@@ -50,12 +50,12 @@ MUTANTS = {
         'out["link_loss_rate"] = 1 - out["link_lost"] / max(out["link_deliveries"], 1)',
         ["tests/test_link.py"]),
     "iqm_trim_10": (
-        "cppomdp_rl/seed_stats.py",
+        "cppomdp_rl/studies/seed_stats.py",
         "return stats.trim_mean(x, 0.25, axis=axis)",
         "return stats.trim_mean(x, 0.1, axis=axis)",
         ["tests/test_seed_stats.py"]),
     "bootstrap_pooled": (
-        "cppomdp_rl/seed_stats.py",
+        "cppomdp_rl/studies/seed_stats.py",
         "res = stats.bootstrap(samples, statistic,",
         "res = stats.bootstrap([np.concatenate(samples)], statistic,",
         ["tests/test_seed_stats.py"]),

@@ -8,7 +8,7 @@ from torchrl.envs.utils import step_mdp
 
 from _helpers import make_env
 from cppomdp_rl import EnvConfig
-from cppomdp_rl.evaluate import EvaluateConfig, run
+from cppomdp_rl.cli.evaluate import EvaluateConfig, run
 from cppomdp_rl.planners import BeliefPlanner
 from cppomdp_rl.senders import make_sender
 from cppomdp_rl.training.evaluation import evaluate

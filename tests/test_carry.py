@@ -11,7 +11,7 @@ import pytest
 from _pipeline import compose_cfg, smoke_cfg
 from test_resume import EXPERIMENT, assert_same_outcome, results
 
-from cppomdp_rl.study import collect, pack_stopped, plan
+from cppomdp_rl.studies.training_study import collect, pack_stopped, plan
 from cppomdp_rl.training import carry, checkpoint
 from cppomdp_rl.training.run import run_experiment
 from cppomdp_rl.training.trainer import Interrupted, Trainer

@@ -17,7 +17,7 @@ import torch
 from _pipeline import cli, smoke_cfg, tree_digest
 from tensordict import TensorDict
 
-from cppomdp_rl.evaluate import load_run
+from cppomdp_rl.training.load import load_run
 from cppomdp_rl.training import checkpoint
 from cppomdp_rl.training.run import run_experiment
 from cppomdp_rl.training.trainer import Trainer
@@ -59,7 +59,7 @@ def test_a_garbled_tensor_in_policy_pt_is_detected(n_bytes, tmp_path, smoke_run)
     with pytest.raises(checkpoint.CheckpointError, match="is corrupt"):
         load_run(run_dir)  # a checksum that is there is verified, even where an unchecked file is accepted
     before = tree_digest(run_dir)
-    p = cli(f"run_dir={run_dir}", "n_test=4", cwd=tmp_path, module="cppomdp_rl.evaluate")
+    p = cli(f"run_dir={run_dir}", "n_test=4", cwd=tmp_path, module="cppomdp_rl.cli.evaluate")
     assert p.returncode == 2 and f"error: checkpoint {policy} is corrupt" in p.stderr, p.stderr[-2000:]
     assert "Traceback" not in p.stderr and tree_digest(run_dir) == before
 

@@ -8,7 +8,8 @@ import json
 import pytest
 import torch
 
-from cppomdp_rl.envs.collision_game import CollisionGame, train_on_game
+from cppomdp_rl.envs.collision_game import CollisionGame
+from cppomdp_rl.training.collision_game import train_on_game
 from _helpers import experiment_script
 
 study = experiment_script("collision_game", "collision_game_study")

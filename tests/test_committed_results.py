@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from cppomdp_rl.evaluate import EvaluateConfig, run
+from cppomdp_rl.cli.evaluate import EvaluateConfig, run
 
 pytestmark = pytest.mark.results
 

@@ -56,7 +56,7 @@ def test_a_key_added_with_plus_is_refused_naming_it_and_writes_nothing(override,
 
 
 @pytest.mark.e2e
-@pytest.mark.parametrize("module", ["cppomdp_rl.evaluate", "cppomdp_rl.render"])
+@pytest.mark.parametrize("module", ["cppomdp_rl.cli.evaluate", "cppomdp_rl.cli.render"])
 def test_the_evaluate_and_render_clis_refuse_a_plus_key_too(module, tmp_path):
     p = cli("robot=oracle", "sender=closest", "+env.KP=3", cwd=tmp_path, module=module)
     assert p.returncode == 2 and "error: env.KP is not a config key" in p.stderr, p.stderr[-2000:]
@@ -92,7 +92,7 @@ def test_out_of_range_value_exits_2_naming_the_key(override, tmp_path):
     ("budget.sensor_episodes=-1", "budget.sensor_episodes"), ("env.N=7", "env.N"),
     ("strategy.aloha_p=2", "strategy.aloha_p"), ("strategy.name=xx", "strategy.name"), ("device=tpu", "device"),
     ("robot.eps_end=0.95", "robot.eps_init"), ("robot.buffer_size=8", "robot.buffer_size"),
-    ("env.channel=oracle", "env.channel"),  # DJCC's strategy binds its channel (cppomdp_rl/strategies.py)
+    ("env.channel=oracle", "env.channel"),  # DJCC's strategy binds its channel (cppomdp_rl/config/strategies.py)
     ("sensors.network=ego", "sensors.network"), ("robot.width=0", "robot.width"),
     ("sensors.n_steps=2", "sensors.n_steps"), ("robot.n_steps=0", "robot.n_steps"),
     ("budget.planner_n_test=-1", "budget.planner_n_test"),
@@ -134,7 +134,7 @@ def test_evaluate_cli_on_a_finished_run_reproduces_its_evaluation(tmp_path, smok
     out = tmp_path / "eval.json"
     # The run's own evaluation seed and grid count: the reloaded policies must give the same figures.
     p = cli(f"run_dir={run_dir}", f"n_test={b['n_test']}", f"num_envs={b['eval_envs']}", "seed=1000003", f"out={out}",
-            cwd=tmp_path, module="cppomdp_rl.evaluate")
+            cwd=tmp_path, module="cppomdp_rl.cli.evaluate")
     assert p.returncode == 0, p.stderr[-2000:]
     assert f"cjcc_muling (learned): {b['n_test']} episodes" in p.stdout
     ev = result["evaluation"]
@@ -150,7 +150,7 @@ def test_report_cli_finds_the_swept_key(tmp_path):
     root = tmp_path / "sweep"
     for i, k_p in enumerate((3, 5)):
         run_experiment(smoke_cfg("oc_muling", f"env.K_p={k_p}", "figures=false"), root / str(i))
-    p = cli(str(root), cwd=tmp_path, module="cppomdp_rl.report")
+    p = cli(str(root), cwd=tmp_path, module="cppomdp_rl.cli.report")
     assert p.returncode == 0, p.stderr[-2000:]
     assert "2 runs, swept: env.K_p" in p.stdout
     with open(root / "report.csv") as f:
@@ -167,7 +167,7 @@ def test_report_cli_finds_the_swept_key(tmp_path):
 
 @pytest.mark.e2e
 def test_report_cli_without_runs_exits_2(tmp_path):
-    p = cli(str(tmp_path), cwd=tmp_path, module="cppomdp_rl.report")
+    p = cli(str(tmp_path), cwd=tmp_path, module="cppomdp_rl.cli.report")
     assert p.returncode == 2 and "no results.json under" in p.stderr
     assert files_in(tmp_path) == []
 
@@ -188,13 +188,13 @@ def test_evaluate_refuses_an_out_inside_a_run_folder_and_changes_nothing(smoke_r
     run = run_copy(smoke_run, tmp_path)
     before = tree_digest(run)
     p = cli(f"run_dir={run}", f"out={run / target}", "n_test=4", "overwrite=true", cwd=tmp_path,
-            module="cppomdp_rl.evaluate")
+            module="cppomdp_rl.cli.evaluate")
     assert p.returncode == 2 and "lies inside the run folder" in p.stderr and "out=" in p.stderr, p.stderr[-2000:]
     assert tree_digest(run) == before
 
 
 @pytest.mark.e2e
-@pytest.mark.parametrize("module, out", [("cppomdp_rl.evaluate", "e.json"), ("cppomdp_rl.render", "x.gif")])
+@pytest.mark.parametrize("module, out", [("cppomdp_rl.cli.evaluate", "e.json"), ("cppomdp_rl.cli.render", "x.gif")])
 def test_outputs_need_an_existing_folder_and_overwrite_for_an_existing_file(tmp_path, module, out):
     base = ("robot=oracle", "sender=closest") + (("n_test=4",) if module.endswith("evaluate") else ())
     p = cli(*base, f"out={tmp_path / 'missing' / out}", cwd=tmp_path, module=module)
@@ -211,7 +211,7 @@ def test_outputs_need_an_existing_folder_and_overwrite_for_an_existing_file(tmp_
 
 
 def test_evaluate_names_the_key_it_was_given():
-    from cppomdp_rl.evaluate import EvaluateConfig, run
+    from cppomdp_rl.cli.evaluate import EvaluateConfig, run
 
     with pytest.raises(ValueError, match=r"run_dir='outputs/nope' is invalid"):
         run(EvaluateConfig(run_dir="outputs/nope"))
@@ -234,7 +234,7 @@ def test_a_crash_keeps_its_traceback_and_another_exit_code(monkeypatch):
     with the traceback), and a user's HYDRA_FULL_ERROR=1 keeps the config errors' traceback too."""
     from hydra.errors import ConfigCompositionException
 
-    from cppomdp_rl.cli import hydra_entry
+    from cppomdp_rl.cli.common import hydra_entry
 
     def crash():
         raise RuntimeError("a bug")

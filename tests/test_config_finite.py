@@ -108,7 +108,7 @@ def test_the_cli_refuses_before_writing_anything(setting, tmp_path):
 @pytest.mark.skipif(CUDA, reason="this machine has CUDA")
 def test_evaluate_refuses_a_missing_cuda_device(tmp_path):
     out = tmp_path / "eval.json"
-    p = cli("device=cuda", "n_test=4", f"out={out}", cwd=tmp_path, module="cppomdp_rl.evaluate")
+    p = cli("device=cuda", "n_test=4", f"out={out}", cwd=tmp_path, module="cppomdp_rl.cli.evaluate")
     assert p.returncode == 2, (p.returncode, p.stderr[-2000:])
     assert "error: device='cuda' is invalid" in p.stderr and "Traceback" not in p.stderr, p.stderr[-2000:]
     assert files_in(tmp_path) == []

@@ -13,11 +13,12 @@ from _pipeline import assert_same_weights, compose_cfg, policy_weights, smoke_cf
 from tensordict.nn import TensorDictModuleBase
 
 from cppomdp_rl import planners
-from cppomdp_rl.learners.dqn import large_margin_loss, make_learner
+from cppomdp_rl.learners import make_learner
+from cppomdp_rl.learners.dqn import large_margin_loss
 from cppomdp_rl.training import demonstrations
 from cppomdp_rl.training.rounds import schedule
 from cppomdp_rl.training.run import run_experiment
-from cppomdp_rl.strategies import strategy_of
+from cppomdp_rl.config.strategies import strategy_of
 
 ACTION = 2
 

@@ -7,7 +7,8 @@ import pytest
 import torch
 import torchrl.data
 
-from cppomdp_rl import evaluate
+from cppomdp_rl.cli import evaluate
+from cppomdp_rl.training.load import load_run
 
 RUNS = Path(__file__).resolve().parents[1] / "experiments" / "results" / "reproduce"
 
@@ -28,7 +29,7 @@ def test_evaluating_a_run_allocates_no_optimizer_and_no_buffer(run, monkeypatch)
 
 
 def test_the_loaded_sender_is_the_runs_learned_sensor():
-    cfg, robot, sender_for = evaluate.load_run(RUNS / "cjcc_debris_s0")
+    cfg, robot, sender_for = load_run(RUNS / "cjcc_debris_s0")
     sender = sender_for(0)
     saved = torch.load(RUNS / "cjcc_debris_s0" / "checkpoints" / "policy.pt", weights_only=True)
     loaded = sender.sender.state_dict()

@@ -12,7 +12,7 @@ import pytest
 from _pipeline import interrupt_when
 from omegaconf import OmegaConf
 
-from cppomdp_rl import report
+from cppomdp_rl.cli import report
 from cppomdp_rl.envs import EnvConfig
 from cppomdp_rl.senders import make_sender
 from cppomdp_rl.training.evaluation import evaluate
@@ -34,7 +34,7 @@ def test_sigint_during_a_runs_evaluation_exits_130_without_a_traceback(tmp_path)
 
 @pytest.mark.e2e
 def test_sigint_during_the_evaluate_cli_exits_130_without_a_traceback(tmp_path, monkeypatch, capsys):
-    from cppomdp_rl import evaluate as evaluate_cli
+    from cppomdp_rl.cli import evaluate as evaluate_cli
     from cppomdp_rl.training import evaluation
 
     def interrupted(*args, **kwargs):

@@ -1,4 +1,4 @@
-"""Evaluation studies (cppomdp_rl/evaluation_study.py): `python -m cppomdp_rl.evaluate -m +study=NAME`
+"""Evaluation studies (cppomdp_rl/studies/evaluation_study.py): `python -m cppomdp_rl.cli.evaluate -m +study=NAME`
 writes one row per job, then the table and page; a re-run evaluates nothing; a row made with another
 config is refused, naming the key; the committed page is what the committed rows generate."""
 
@@ -11,7 +11,7 @@ import pytest
 from _pipeline import cli, tree_digest
 from omegaconf import OmegaConf
 
-from cppomdp_rl.evaluation_study import variant_order, write_table
+from cppomdp_rl.studies.evaluation_study import variant_order, write_table
 
 REPO = Path(__file__).resolve().parent.parent
 STUDY = "belief_planner"
@@ -20,7 +20,7 @@ STUDY = "belief_planner"
 def study(*extra: str, root: Path):
     return cli("-m", f"+study={STUDY}", "n_test=4", "num_envs=4", f"study.results_dir={root / 'results'}",
                f"study.page={root / 'pages'}", f"hydra.sweep.dir={root / 'multirun'}", *extra,
-               cwd=REPO, module="cppomdp_rl.evaluate")  # cwd: the CJCC rows name the committed runs
+               cwd=REPO, module="cppomdp_rl.cli.evaluate")  # cwd: the CJCC rows name the committed runs
 
 
 @pytest.mark.e2e
@@ -66,8 +66,8 @@ def test_every_variant_is_swept_and_names_its_row(tmp_path):
 
 
 def test_a_study_row_needs_its_label_and_a_folder_name():
-    from cppomdp_rl.evaluate import EvaluateConfig, run
-    from cppomdp_rl.evaluation_study import EvaluationStudyConfig
+    from cppomdp_rl.cli.evaluate import EvaluateConfig, run
+    from cppomdp_rl.studies.evaluation_study import EvaluationStudyConfig
 
     with pytest.raises(ValueError, match="study.information=''"):
         run(EvaluateConfig(n_test=1, num_envs=1, study=EvaluationStudyConfig(name="x", variant="cc")))
@@ -88,4 +88,4 @@ def test_committed_page_and_table_are_what_the_rows_generate(tmp_path):
     assert (tmp_path / STUDY / "results.json").read_text() == (out / "results.json").read_text()
     body = lambda text: text.split("\n", 3)[3]  # noqa: E731 (the first lines link to where the rows are)
     assert body((tmp_path / "page.md").read_text()) == body(page.read_text()), \
-        f"{page} is stale: run `python -m cppomdp_rl.evaluate -m +study={STUDY}`"
+        f"{page} is stale: run `python -m cppomdp_rl.cli.evaluate -m +study={STUDY}`"

@@ -4,15 +4,15 @@ experiments/results/ stays under 60 MB."""
 
 from __future__ import annotations
 
-import dataclasses
 import os
 import subprocess
 from pathlib import Path
 
 import pytest
 
-from cppomdp_rl import study
+from cppomdp_rl.studies import training_study as study
 from cppomdp_rl.config import TrainConfig
+from cppomdp_rl.studies.config import StudyConfig, StudyRunConfig
 from cppomdp_rl.training import checkpoint
 from cppomdp_rl.training.trainer import run_identity
 
@@ -62,10 +62,12 @@ def test_collect_follows_keep_policies(tmp_path, monkeypatch):
     assert (tmp_path / "kept" / "b" / "r" / "checkpoints" / "policy.pt").is_file()
 
 
-def test_keep_policies_is_not_part_of_a_runs_identity():
+def test_the_study_a_run_belongs_to_is_not_part_of_its_identity():
     cfg = TrainConfig()
-    lean = dataclasses.replace(cfg, study=dataclasses.replace(cfg.study, keep_policies=False))
+    lean = StudyRunConfig(study=StudyConfig(name="s", run="r", keep_policies=False, summary="m:f"))
     assert run_identity(lean) == run_identity(cfg)  # a stopped run resumes whatever the study keeps
+    lean.seed = 1
+    assert run_identity(lean) != run_identity(cfg)
 
 
 def tracked(under: str) -> list[str]:
@@ -106,7 +108,7 @@ def test_evaluation_studies_name_runs_that_keep_their_weights():
 
 
 def test_evaluating_a_kept_run_without_weights_says_so():
-    from cppomdp_rl.evaluate import load_run
+    from cppomdp_rl.training.load import load_run
 
     run_dir = REPO / "experiments" / "results" / "kp_eta" / "cjcc_debris_Kp2_eta0.0_s0"
     assert (run_dir / "results.json").is_file() and not (run_dir / "checkpoints").exists()

@@ -1,4 +1,4 @@
-"""The link study's summary (cppomdp_rl/link_study.py): every kept run lands in its task, delay and
+"""The link study's summary (cppomdp_rl/studies/link_study.py): every kept run lands in its task, delay and
 link column, links ordered by mean loss with the bursty one after the erasure link of equal loss,
 and the sender table reads the runs' own counters."""
 
@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from cppomdp_rl.link_study import read_runs, settings, summarize
+from cppomdp_rl.studies.link_study import read_runs, settings, summarize
 
 LINKS = {
     "ideal": {"model": "ideal"},

@@ -1,4 +1,4 @@
-"""`python -m cppomdp_rl.render`: decoded frames show the episode that an independent evaluation
+"""`python -m cppomdp_rl.cli.render`: decoded frames show the episode that an independent evaluation
 plays, the cells in their colours, the collisions marked; the run's TensorBoard video."""
 
 from __future__ import annotations
@@ -14,7 +14,8 @@ from tensordict.nn import TensorDictSequential
 from cppomdp_rl.envs import CPPOMDPEnv, EnvConfig
 from cppomdp_rl.envs.grid import OBSTACLE, TARGET
 from cppomdp_rl.planners import OraclePlanner
-from cppomdp_rl.render import COLOURS, PANELS, RenderConfig, cell_pixel, run
+from cppomdp_rl.cli.render import RenderConfig, run
+from cppomdp_rl.viz.render import COLOURS, PANELS, cell_pixel
 from cppomdp_rl.senders import make_sender
 from cppomdp_rl.training.evaluation import evaluate
 
@@ -136,7 +137,7 @@ def test_a_collision_slot_is_marked(tmp_path):
 def test_errors_name_the_key(tmp_path):
     for args, key in ((["out=ep.png"], "out="), (["episodes=0"], "episodes="), (["robot=nobody"], "robot="),
                       (["skip=-1"], "skip="), (["sender=nobody"], "sender=")):
-        p = cli(*args, cwd=tmp_path, module="cppomdp_rl.render")
+        p = cli(*args, cwd=tmp_path, module="cppomdp_rl.cli.render")
         assert p.returncode == 2, (args, p.stderr[-2000:])
         assert p.stderr.startswith("error: ") and key in p.stderr and "Traceback" not in p.stderr, p.stderr
     assert list(tmp_path.iterdir()) == []
@@ -156,7 +157,7 @@ def video_frames(run_dir):
 
 @pytest.mark.e2e
 def test_the_run_logs_one_test_episode_as_a_tensorboard_video(smoke_run):
-    from cppomdp_rl.evaluate import load_run
+    from cppomdp_rl.training.load import load_run
 
     run_dir, result = smoke_run("oc_debris")
     frames = video_frames(run_dir)

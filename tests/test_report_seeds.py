@@ -5,7 +5,8 @@ import json
 import numpy as np
 from scipy import stats
 
-from cppomdp_rl import report
+from cppomdp_rl.cli.report import main as report_main
+from cppomdp_rl.studies import report
 
 METRICS = {m: 1.0 for m in report.METRICS}
 
@@ -23,7 +24,7 @@ def test_report_md_pools_seeds_per_setting(tmp_path):
     samples = {(k_p, s): rng.integers(10 * k_p, 10 * k_p + 40, 300) for k_p in (3, 5) for s in (0, 1)}
     for i, ((k_p, s), n) in enumerate(samples.items()):
         fake_run(tmp_path / str(i), s, k_p, n)
-    assert report.main([str(tmp_path)]) == 0
+    assert report_main([str(tmp_path)]) == 0
     rows = [line for line in (tmp_path / "report.md").read_text().splitlines() if line.startswith("| ")][1:]
     assert len(rows) == 2, rows  # one per K_p, the seeds pooled
     for k_p in (3, 5):
@@ -45,6 +46,6 @@ def test_a_key_older_records_lack_is_not_a_swept_dimension(tmp_path):
     (tmp_path / "0" / "results.json").write_text(json.dumps(newer))
     rows, swept = report.collect(tmp_path)
     assert swept == ["env.K_p", "seed"]
-    assert report.main([str(tmp_path)]) == 0
+    assert report_main([str(tmp_path)]) == 0
     table = [line for line in (tmp_path / "report.md").read_text().splitlines() if line.startswith("| ")][1:]
     assert len(table) == 2 and table[0].startswith("| 3 | cc_muling | 2 |")

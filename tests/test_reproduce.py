@@ -1,4 +1,4 @@
-"""The reproduction as a study (conf/study/reproduce.yaml, cppomdp_rl/reproduction.py): the pooled
+"""The reproduction as a study (conf/study/reproduce.yaml, cppomdp_rl/studies/reproduction.py): the pooled
 summary from kept runs, and one setting end to end at the smoke budget: trained, kept, summarized,
 its provenance recorded; run again, nothing trains."""
 
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from _pipeline import cli, compose_cfg, tree_digest
 
-from cppomdp_rl.reproduction import summarize
+from cppomdp_rl.studies.reproduction import summarize
 
 
 def test_summary_pools_the_kept_runs(tmp_path):
@@ -83,5 +83,5 @@ def test_one_setting_end_to_end_then_nothing_trains(tmp_path):
 def test_a_summary_that_does_not_import_is_rejected_naming_the_key():
     import pytest
 
-    with pytest.raises(ValueError, match=r"study.summary='cppomdp_rl.reproduction:nothing' is invalid"):
-        compose_cfg("+study=reproduce", "study.summary=cppomdp_rl.reproduction:nothing")
+    with pytest.raises(ValueError, match=r"study.summary='cppomdp_rl.studies.reproduction:nothing' is invalid"):
+        compose_cfg("+study=reproduce", "study.summary=cppomdp_rl.studies.reproduction:nothing")

@@ -48,7 +48,7 @@ def test_three_runs_started_together_get_three_complete_consistent_folders(tmp_p
 def hydra_run_dir() -> str:
     from hydra import compose, initialize_config_dir
 
-    from cppomdp_rl.config import register_configs
+    from cppomdp_rl.studies.config import register_configs
 
     register_configs()
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):

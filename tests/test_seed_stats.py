@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from cppomdp_rl import seed_stats
+from cppomdp_rl.studies import seed_stats
 
 
 def test_iqm_of_a_known_sample_is_inside_a_narrow_interval():

@@ -4,7 +4,7 @@ before anything is written, and the run's name derives from it."""
 import pytest
 from _pipeline import EXPERIMENTS, cli, compose_cfg, files_in
 
-from cppomdp_rl.strategies import STRATEGIES, strategy_of
+from cppomdp_rl.config.strategies import STRATEGIES, strategy_of
 
 
 @pytest.mark.parametrize("experiment", EXPERIMENTS)

@@ -1,4 +1,4 @@
-"""Studies (cppomdp_rl/study.py): one command runs, keeps and reports; a re-run trains nothing;
+"""Studies (cppomdp_rl/studies/training_study.py): one command runs, keeps and reports; a re-run trains nothing;
 every committed study page is what `report` generates from the committed runs."""
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 from _pipeline import cli, compose_cfg, tree_digest
 
-from cppomdp_rl.study import disagreement, plan, study_setting
-from cppomdp_rl.study_page import study_page
+from cppomdp_rl.studies.training_study import disagreement, plan, study_setting
+from cppomdp_rl.studies.page import study_page
 
 REPO = Path(__file__).resolve().parent.parent
 STUDIES = sorted(p.stem for p in (REPO / "conf" / "study").glob("*.yaml")  # training studies (evaluation
@@ -39,15 +39,15 @@ def test_kp_eta_smoke_study_end_to_end_then_trains_nothing(tmp_path):
 
     # Kept again from its training folder by `report --keep-from` (a study still running elsewhere),
     # into report's default folders: the same files, and a PROVENANCE entry naming that command.
-    p = cli("--study", "kp_eta", "--keep-from", "runs", cwd=tmp_path, module="cppomdp_rl.report")
+    p = cli("--study", "kp_eta", "--keep-from", "runs", cwd=tmp_path, module="cppomdp_rl.cli.report")
     assert p.returncode == 0, p.stderr[-3000:]
     again = tmp_path / "experiments" / "results" / "kp_eta"
     assert tree_digest(again / run) == tree_digest(kept)
     assert (tmp_path / "docs" / "results" / "kp_eta.md").is_file()
     assert "report --study kp_eta --keep-from runs`" in (again / "PROVENANCE.md").read_text()
-    p = cli("--study", "kp_eta", "--keep-from", "nowhere", cwd=tmp_path, module="cppomdp_rl.report")
+    p = cli("--study", "kp_eta", "--keep-from", "nowhere", cwd=tmp_path, module="cppomdp_rl.cli.report")
     assert p.returncode == 2 and "--keep-from nowhere: needs --study NAME and a folder nowhere/<NAME>/" in p.stderr
-    p = cli("--study", "kp_eta", "--exact", cwd=tmp_path, module="cppomdp_rl.report")
+    p = cli("--study", "kp_eta", "--exact", cwd=tmp_path, module="cppomdp_rl.cli.report")
     assert p.returncode == 2 and "--exact goes with --pack-from RUNS_DIR" in p.stderr
 
     # Again, with no training folder left (a fresh clone holds only the kept runs): nothing trains.
@@ -125,7 +125,7 @@ def test_every_variant_composes_validates_and_is_named_by_its_file(study):
 def test_committed_study_page_is_what_report_generates(study):
     root, page = REPO / "experiments" / "results" / study, REPO / "docs" / "results" / f"{study}.md"
     assert page.read_text() == study_page(study, root, page), \
-        f"{page} is stale: run `python -m cppomdp_rl.report --study {study}`"
+        f"{page} is stale: run `python -m cppomdp_rl.cli.report --study {study}`"
     runs = {p.parent.name for p in root.glob("*/results.json")}
     group = variant_group(study)
     variants = {v.stem for v in (REPO / "conf" / "study" / group).glob("*.yaml")} if group else set()
@@ -149,7 +149,7 @@ def test_committed_study_page_is_what_report_generates(study):
 
 def sweep_overrides(study: str, recorded: dict) -> list[str]:
     """The recorded values of the keys a cartesian study sweeps (its hydra.sweeper.params), and the seed."""
-    from cppomdp_rl.report import flatten
+    from cppomdp_rl.config.keys import flatten
 
     flat = flatten(recorded)
     return [f"{k}={flat[k]}" for k in sweep_params(study) if not k.startswith("+") and k != "seed"

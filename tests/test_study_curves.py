@@ -1,4 +1,4 @@
-"""A study's learning curves (cppomdp_rl/study_curves.py) read from hand-made results: the value at a
+"""A study's learning curves (cppomdp_rl/studies/curves.py) read from hand-made results: the value at a
 time budget is each seed's last checkpoint within it, at an episode budget its first checkpoint
 past it, averaged over seeds."""
 
@@ -8,7 +8,7 @@ import json
 
 import pytest
 
-from cppomdp_rl import study_curves
+from cppomdp_rl.studies import curves as study_curves
 
 
 def write_run(root, name, points, phases=1):

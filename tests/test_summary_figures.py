@@ -1,7 +1,7 @@
 """The reproduction summary's figures, seeds pooled: Fig. 6 (one figure, per-seed medians marked),
 Figs. 7–8 (heatmaps averaged over seeds), Fig. 5 (training curves pooled, phase boundaries);
 checked on hand-made samples, and end to end through the reproduction's summary
-(cppomdp_rl/reproduction.py)."""
+(cppomdp_rl/studies/reproduction.py)."""
 
 from __future__ import annotations
 
@@ -100,7 +100,7 @@ def fake_run(d: Path, center: int, seed: int, curves: bool) -> None:
 
 @pytest.mark.parametrize("curves", [True, False], ids=["with_curves", "older_runs"])
 def test_summary_writes_the_pooled_figures(tmp_path, curves, capsys):
-    from cppomdp_rl.reproduction import summarize
+    from cppomdp_rl.studies.reproduction import summarize
 
     for task in ("debris", "muling"):
         for strategy, center in (("oc", 30), ("cc", 50), ("rc", 70)):
@@ -135,7 +135,7 @@ def test_report_puts_each_setting_at_one_place_with_its_seeds_averaged(tmp_path,
     """No numeric swept key: two seeds of one setting are one point, not two runs joined by a line."""
     import matplotlib.pyplot as plt
 
-    from cppomdp_rl import report
+    from cppomdp_rl.studies import report
 
     rows = [{"experiment": "cc_debris", "seed": s, "n_step_p50": m, "n_step_p25": m - 5, "n_step_p75": m + 5,
              "transmissions_per_comm_slot": 1.0, "collisions_per_comm_slot": 0.0} for s, m in ((0, 40), (1, 50))]

@@ -17,15 +17,19 @@ import json
 import pytest
 import torch
 from tensordict import TensorDict
+from torchrl.objectives.multiagent import QMixerLoss
 
 from cppomdp_rl import CPPOMDPEnv
-from cppomdp_rl.config import TrainConfig, flat_dict
-from cppomdp_rl.envs.collision_game import CollisionGame, train_on_game
+from cppomdp_rl.config import TrainConfig
+from cppomdp_rl.config.keys import RETIRED, TRAJECTORY_FREE, flatten
+from cppomdp_rl.envs.collision_game import CollisionGame
+from cppomdp_rl.training.collision_game import train_on_game
 from cppomdp_rl.envs.config import EnvConfig
 from cppomdp_rl.envs.sensor_decision_env import SensorDecisionEnv
-from cppomdp_rl.learners.dqn import DQNConfig, greedy_policy, make_learner
-from cppomdp_rl.learners.mixers import MixingLearner, mixer_network
-from cppomdp_rl.training.trainer import FREE_KEYS, LATER_DEFAULTS, run_identity
+from cppomdp_rl.learners import greedy_policy, make_learner
+from cppomdp_rl.learners.dqn import DQNConfig
+from cppomdp_rl.learners.mixers import mixer_network
+from cppomdp_rl.training.trainer import LATER_DEFAULTS, run_identity
 
 from _helpers import STATE_ATTRS, scenario_state
 
@@ -65,7 +69,7 @@ def test_vdn_loss_is_the_team_td_error():
     cfg = EnvConfig(task="debris", channel="distributed")
     torch.manual_seed(1)
     learner = make_learner("sensors", DQNConfig(network="mlp", learner="vdn", gamma=0.9), cfg)
-    assert isinstance(learner, MixingLearner)
+    assert learner.mixes and isinstance(learner.loss, QMixerLoss)
     env = CPPOMDPEnv(cfg, num_envs=6, seed=0)
     obs = env.reset().get(("sensors", "observation"))
     nxt_obs = obs.roll(1, 0)
@@ -206,6 +210,7 @@ def test_mixing_learner_state_round_trips_and_sets_the_run_identity():
     mixed = TrainConfig()
     mixed.sensors.learner = "vdn"
     assert run_identity(base) != run_identity(mixed)
-    old = {k: v for k, v in flat_dict(base).items() if k not in FREE_KEYS and not k.startswith("env.link.")
+    old = {k: v for k, v in flatten(base).items() if k not in TRAJECTORY_FREE and not k.startswith("env.link.")
            and k not in LATER_DEFAULTS}
+    old.update(RETIRED)  # (the identity hashed study.summary, None outside a summarised study, while TrainConfig held it)
     assert run_identity(base)["config_sha256"] == hashlib.sha256(json.dumps(old, sort_keys=True, default=str).encode()).hexdigest()

@@ -5,9 +5,9 @@
 # all, on both tasks; each heuristic also under a weak drift (env.drift_power=32: openings and
 # targets move about one cell per coordinate), a reading of the drift the paper leaves open.
 # An evaluation study (no training), one command:
-#   python -m cppomdp_rl.evaluate -m +study=belief_planner [hydra/launcher=local_parallel]
+#   python -m cppomdp_rl.cli.evaluate -m +study=belief_planner [hydra/launcher=local_parallel]
 # Rows: experiments/results/belief_planner/rows/, table: results.json there and
-# docs/results/belief_planner.md (cppomdp_rl/evaluation_study.py).
+# docs/results/belief_planner.md (cppomdp_rl/studies/evaluation_study.py).
 study:
   name: belief_planner
   kind: evaluation
@@ -25,4 +25,4 @@ hydra:
       env.task: debris,muling
   callbacks:
     study:
-      _target_: cppomdp_rl.evaluation_study.EvaluationStudyCallback
+      _target_: cppomdp_rl.studies.evaluation_study.EvaluationStudyCallback

@@ -6,7 +6,7 @@
 # independent learners on SPEC's window reward, the paper's, are the committed reproduction's
 # djcc_* runs (experiments/results/reproduce/).
 #   python -m cppomdp_rl -m +study=djcc_team hydra/launcher=local_parallel
-# Results: experiments/results/djcc_team/ and docs/results/djcc_team.md (cppomdp_rl/study.py).
+# Results: experiments/results/djcc_team/ and docs/results/djcc_team.md (cppomdp_rl/studies/training_study.py).
 defaults:
   - /study_base: training   # threads, progress, run folders, callback
   - override /budget: laptop

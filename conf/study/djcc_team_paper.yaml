@@ -6,7 +6,7 @@
 # core: its training folder outside the work tree, e.g.
 #   python -m cppomdp_rl -m +study=djcc_team_paper study.runs_dir=$HOME/runs
 # and other seeds with `seed=1` (or 2). A stopped run goes on elsewhere as paper_budget's do
-# (`python -m cppomdp_rl.report --study djcc_team_paper --pack-from $HOME/runs --exact`).
+# (`python -m cppomdp_rl.cli.report --study djcc_team_paper --pack-from $HOME/runs --exact`).
 # Results: experiments/results/djcc_team_paper/ and docs/results/djcc_team_paper.md.
 defaults:
   - /study_base: training   # threads, progress, run folders, callback

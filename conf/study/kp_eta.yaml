@@ -4,7 +4,7 @@
 # the laptop budget (15 runs, seed 0; variant files in conf/study/kp_eta/). One command, two runs
 # at a time:
 #   python -m cppomdp_rl -m +study=kp_eta hydra/launcher=local_parallel
-# Results: experiments/results/kp_eta/ and docs/results/kp_eta.md (cppomdp_rl/study.py).
+# Results: experiments/results/kp_eta/ and docs/results/kp_eta.md (cppomdp_rl/studies/training_study.py).
 defaults:
   - /study_base: training   # threads, progress, run folders, callback
   - override /budget: laptop

@@ -4,7 +4,7 @@
 # each with delay 0 and 2 slots (48 runs, laptop budget, seed 0):
 #   python -m cppomdp_rl -m +study=link hydra/launcher=local_parallel
 # and a second seed of the debris half (muling fails on every link at this budget), kept beside it
-# and pooled by the summary (cppomdp_rl/link_study.py):
+# and pooled by the summary (cppomdp_rl/studies/link_study.py):
 #   python -m cppomdp_rl -m +study=link '+experiment=cjcc_debris,cc_debris,rc_debris' seed=1
 defaults:
   - /study_base: training   # threads, progress, run folders, callback
@@ -12,7 +12,7 @@ defaults:
 study:
   name: link
   run: ${experiment}_${env.link.model}_p${env.link.p}_d${env.link.delay}_s${seed}
-  summary: cppomdp_rl.link_study:summarize
+  summary: cppomdp_rl.studies.link_study:summarize
 hydra:
   sweeper:
     params:

@@ -5,7 +5,7 @@
 # training folder outside the work tree, e.g.
 #   python -m cppomdp_rl -m +study=paper_budget +study/reproduce=cjcc_muling study.runs_dir=$HOME/runs
 # and seeds 1 and 2 of the learned settings with `+study/reproduce=<setting> seed=1` (or 2). A run
-# stopped on one machine goes on on another: `python -m cppomdp_rl.report --study paper_budget
+# stopped on one machine goes on on another: `python -m cppomdp_rl.cli.report --study paper_budget
 # --pack-from $HOME/runs --exact`, commit experiments/stopped/, run the same command there.
 # Results: experiments/results/paper_budget/ and docs/results/paper_budget.md.
 defaults:
@@ -14,7 +14,7 @@ defaults:
 study:
   name: paper_budget
   run: ${experiment}_s${seed}
-  summary: cppomdp_rl.reproduction:summarize
+  summary: cppomdp_rl.studies.reproduction:summarize
 hydra:
   sweeper:
     params:

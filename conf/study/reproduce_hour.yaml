@@ -6,7 +6,7 @@
 #   python -m cppomdp_rl -m +study=reproduce_hour hydra/launcher=local_parallel \
 #     '+study/reproduce=oc_muling,oc_debris,cc_muling,cc_debris,rc_muling,rc_debris' seed=0
 # The variant files are the reproduction's (conf/study/reproduce/); the table and Figs. 5-8 come
-# from cppomdp_rl/reproduction.py. Results: experiments/results/reproduce_hour/ and
+# from cppomdp_rl/studies/reproduction.py. Results: experiments/results/reproduce_hour/ and
 # docs/results/reproduce_hour.md. The laptop-shape reproduction stays as +study=reproduce.
 defaults:
   - /study_base: training   # threads, progress, run folders, callback
@@ -14,7 +14,7 @@ defaults:
 study:
   name: reproduce_hour
   run: ${experiment}_s${seed}
-  summary: cppomdp_rl.reproduction:summarize
+  summary: cppomdp_rl.studies.reproduction:summarize
 hydra:
   sweeper:
     params:  # the longest first

@@ -3,7 +3,7 @@
 # override any key): one torch thread per run, so that two runs share two cores
 # (docs/performance.md, "Threads"); no progress bar, a line per 5 % of a phase instead; one folder per
 # run, <study.runs_dir>/<study.name>/<study.run>; the callback that keeps finished runs, skips them
-# when the sweep is started again and writes the study's page (cppomdp_rl/study.py).
+# when the sweep is started again and writes the study's page (cppomdp_rl/studies/training_study.py).
 threads: 1
 progress: false
 hydra:
@@ -12,4 +12,4 @@ hydra:
     subdir: ${study.run}
   callbacks:
     study:
-      _target_: cppomdp_rl.study.StudyCallback
+      _target_: cppomdp_rl.studies.training_study.StudyCallback

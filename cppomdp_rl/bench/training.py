@@ -28,7 +28,8 @@ from torchrl.collectors import Collector
 from ..config import BudgetConfig
 from ..envs import CPPOMDPEnv, EnvConfig, fused
 from ..envs.sensor_decision_env import SensorDecisionEnv
-from ..learners.dqn import DQNConfig, DQNLearner, make_learner
+from ..learners import make_learner
+from ..learners.dqn import DQNConfig, DQNLearner
 from ..machine import cpu_name, native_bf16, resolve_precision
 from ..senders.base import CommSlotsOnly
 
@@ -224,7 +225,7 @@ def budget_config(budget: str, strategy: str, task: str, precision: str = ""):
     budget, *extra = budget.split(",")
     from hydra import compose, initialize_config_dir
 
-    from ..config import register_configs, to_dataclass
+    from ..studies.config import register_configs, to_dataclass
 
     register_configs()
     overrides = [f"+experiment={strategy}_{task}", f"budget={budget}", *extra] + ([f"precision={precision}"] if precision else [])

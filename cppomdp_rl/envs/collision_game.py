@@ -16,19 +16,16 @@ a collider gets −η, every other buoy the robot's reward), `difference` (the t
 same slot with that buoy silent, for transmitters; 0 for silent buoys), and the team reward
 ("team", "reward") = robot's reward − η·|colliders| that VDN and QMIX learn from. Written by hand
 because no library ships this game for TorchRL's multi-agent tensordicts; the learners are the
-project's own (`make_learner`), trained exactly as in a sensor phase.
+project's own, trained exactly as in a sensor phase (training/collision_game.py: train_on_game).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from types import SimpleNamespace
-from typing import Optional
 
 import torch
 from tensordict import TensorDict
-
-from ..learners.dqn import DQNConfig, make_learner
 
 HOLDERS = ("own", "shared")
 
@@ -109,20 +106,4 @@ class CollisionGame:
                 "silent": float((n_tx == 0).float().mean()), "sender_share": [round(float(s), 4) for s in senders]}
 
 
-def train_on_game(game: CollisionGame, learner_kind: str, credit: str, seed: int, batches: int = 150,
-                  eps: float = 0.4, explore_probs: Optional[list[float]] = None, test_states: int = 1000) -> dict:
-    """Train a sensor learner on `batches` batches of 64 one-slot episodes (4 gradient steps each,
-    fixed ε) and read its greedy schedule on fresh states."""
-    torch.manual_seed(seed)
-    cfg = DQNConfig(network="mlp", learner=learner_kind, credit=credit, lr=3e-3, batch_size=64, warmup=256,
-                    updates_per_batch=4, buffer_size=4096, eps_init=eps, eps_end=eps, gamma=0.0,
-                    explore_probs=explore_probs)
-    learner = make_learner("sensors", cfg, game.env_cfg)
-    g = torch.Generator().manual_seed(seed)
-    for _ in range(batches):
-        learner.add(game.transitions(learner, credit, 64, g)[0])
-        learner.update()
-    return game.greedy_outcome(learner, test_states, g)
-
-
-__all__ = ["CollisionGame", "HOLDERS", "train_on_game"]
+__all__ = ["CollisionGame", "HOLDERS"]

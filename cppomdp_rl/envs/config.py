@@ -6,10 +6,10 @@ Every number the paper or SPEC.md fixes lives here with its default; `validate()
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, fields
 
 from .channels.link import LinkConfig
+from .checks import finite_in
 from .grid import drift_cdf
 
 TASKS = ("debris", "muling")
@@ -18,14 +18,6 @@ SIGMA_SCHEDULES = ("constant", "progress")
 # Rewards and penalties are float32 in the env and the DQN targets: bounded far below overflow.
 MAX_REWARD = 1e6
 MAX_DRIFT_POWER = 100.0
-
-
-def finite_in(x, lo: float, hi: float, open_lo: bool = False) -> bool:
-    """x is a real number (not a bool), finite and in [lo, hi] ((lo, hi] with open_lo): NaN, inf
-    and overflowing values fail every float key's check, not only the ones a comparison catches."""
-    if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-        return False
-    return (lo < x if open_lo else lo <= x) and x <= hi
 
 
 @dataclass

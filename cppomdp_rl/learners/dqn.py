@@ -10,7 +10,7 @@ The config dataclass below is mirrored by conf/learner/dqn.yaml.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import ClassVar, Optional
 
 import numpy as np
 import torch
@@ -24,6 +24,8 @@ from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate, ValueEstimators
 
 from ..envs.config import EnvConfig
 from ..envs.sensor_decision_env import CREDITS
+from .base import LearnerConfig
+from .mixers import mixing_loss, mixing_params
 from .networks import ARCHITECTURES, PRECISIONS, SensorQNet, robot_qnet
 
 GROUPS = ("robot", "sensors")
@@ -31,7 +33,8 @@ LEARNERS = ("independent", "vdn", "qmix")
 
 
 @dataclass
-class DQNConfig:
+class DQNConfig(LearnerConfig):
+    algorithm: ClassVar[str] = "dqn"
     network: str = "tiled"  # "tiled" (Table I, every cell seen), "table1" (SPEC, literal), "text"
     width: int = 64  # conv channels (Table I: 64); 32 trains ~2.7x faster on a CPU
     share_params: bool = False  # sensors only: one network for all buoys, with an agent-id input
@@ -80,6 +83,10 @@ class DQNConfig:
     demo_margin: float = 0.8
     demo_weight: float = 1.0
     demo_pretrain_steps: int = 0  # gradient steps on the demonstrations alone before the phase plays
+
+    @staticmethod
+    def associated_class() -> type:
+        return DQNLearner
 
     def validate(self, name: str, n_actions: int | None = None) -> "DQNConfig":
         """Range checks; with `n_actions`, also the checks that depend on the group's action count."""
@@ -193,7 +200,10 @@ def greedy_policy(group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.
 
 
 class DQNLearner:
-    """The learning machinery of one group; `explore` acts ε-greedily, `greedy` acts greedily."""
+    """The learning machinery of one group; `explore` acts ε-greedily, `greedy` acts greedily
+    (the `Learner` protocol, learners/base.py)."""
+
+    greedy_policy = staticmethod(greedy_policy)
 
     def __init__(self, group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.device | str = "cpu",
                  precision: str = "fp32", compile: bool = False, demo_capacity: int = 0):
@@ -258,9 +268,17 @@ class DQNLearner:
             self.multistep.done_keys, self.multistep.reward_keys = [(g, "done"), (g, "terminated")], [(g, "reward")]
         self.grad_steps = 0
 
+    @property
+    def mixes(self) -> bool:
+        """The sensor group with a mixed joint value (`sensors.learner=vdn|qmix`, learners/mixers.py)."""
+        return self.group == "sensors" and self.cfg.learner != "independent"
+
     def _make_loss(self):
-        """TorchRL's DQNLoss on the group's own reward, with a TD(0) estimator and a target network."""
+        """TorchRL's DQNLoss on the group's own reward, with a TD(0) estimator and a target network
+        (a mixing learner: QMixerLoss on the team's reward)."""
         c, k = self.cfg, self.keys
+        if self.mixes:
+            return mixing_loss(self.greedy, c, k, self.env_cfg, self.device)
         loss = DQNLoss(self.greedy, action_space="categorical", delay_value=True, double_dqn=c.double_dqn,
                        loss_function=c.loss_function)
         loss.set_keys(action_value=k["action_value"], action=k["action"], value=k["chosen_action_value"],
@@ -276,11 +294,35 @@ class DQNLearner:
 
     def _value_params(self) -> list[torch.Tensor]:
         """The trained parameters (what the gradient norm is clipped over)."""
+        if self.mixes:
+            return mixing_params(self.loss)
         return list(self.loss.value_network_params.values(True, True))
 
     def reset_parameters(self):
         """Fresh networks, optimizer and buffer (the paper's reset between rounds)."""
         self._build()
+
+    def start_phase(self, round: int) -> None:
+        """From round 2 on, fresh networks with `reset_between_rounds` (the paper's reset), else an
+        empty replay buffer with `clear_buffer_each_phase`."""
+        if self.cfg.reset_between_rounds and round > 1:
+            self.reset_parameters()
+        elif self.cfg.clear_buffer_each_phase:
+            self.buffer.empty()
+
+    def start_chunk(self, seed: int) -> None:
+        if self.cfg.prioritized:
+            # TorchRL's PrioritizedSampler draws from numpy's global generator, which no checkpoint
+            # holds: seeded per chunk, a run resumed at a chunk boundary samples as the uninterrupted one.
+            np.random.seed(seed)
+
+    def _zero_unfilled(self) -> None:
+        """The replay storage is allocated with torch.empty: its rows past len(buffer) (never written,
+        or left by a phase whose buffer was emptied) hold whatever memory held. Zeroed before a
+        checkpoint, so identical runs write identical buffers; sampling reads only the first len(buffer) rows."""
+        storage = self.buffer.storage
+        if storage.initialized and len(storage) < storage.max_size:
+            storage._storage[len(storage):].zero_()
 
     # ------------------------------------------------------------------ exploration
     def set_progress(self, fraction: float) -> float:
@@ -298,7 +340,7 @@ class DQNLearner:
     def _learns_from(self) -> str:
         """Whose reward and done flags the loss reads: the group's own ("next", group, *), one per
         agent; a mixing learner's are the team's (learners/mixers.py)."""
-        return self.group
+        return "team" if self.mixes else self.group
 
     def transitions(self, batch: TensorDictBase) -> TensorDictBase:
         """The group's (o, a, r, o', done, terminated) from a collected batch, flattened."""
@@ -406,6 +448,7 @@ class DQNLearner:
             "grad_steps": self.grad_steps, "updater_counter": getattr(self.updater, "counter", 0),
         }
         if with_buffer:
+            self._zero_unfilled()
             state["buffer"] = self.buffer.state_dict()
             if self.demos is not None:
                 state["demos"] = self.demos.state_dict()
@@ -458,15 +501,5 @@ def large_margin_loss(q: torch.Tensor, expert: torch.Tensor, margin: float) -> t
     return ((q + penalty).amax(-1) - q.gather(-1, expert).squeeze(-1)).mean()
 
 
-def make_learner(group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.device | str = "cpu",
-                 precision: str = "fp32", compile: bool = False, demo_capacity: int = 0) -> DQNLearner:
-    """The group's learner: independent DQN, or for the sensors a mixing one (`sensors.learner`)."""
-    if group == "sensors" and cfg.learner != "independent":
-        from .mixers import MixingLearner
-
-        return MixingLearner(group, cfg, env_cfg, device, precision, compile)
-    return DQNLearner(group, cfg, env_cfg, device, precision, compile, demo_capacity)
-
-
-__all__ = ["DQNConfig", "DQNLearner", "LEARNERS", "greedy_policy", "large_margin_loss", "make_learner", "NonFiniteLoss",
+__all__ = ["DQNConfig", "DQNLearner", "LEARNERS", "greedy_policy", "large_margin_loss", "NonFiniteLoss",
            "WeightedCategorical"]

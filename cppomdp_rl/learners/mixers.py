@@ -22,7 +22,6 @@ from torchrl.modules.models.multiagent import QMixer, VDNMixer
 from torchrl.objectives import ValueEstimators
 from torchrl.objectives.multiagent import QMixerLoss
 
-from .dqn import DQNLearner
 from .networks import channel_scales
 
 MIXERS = ("vdn", "qmix")
@@ -59,30 +58,24 @@ def mixer_network(kind: str, n_agents: int, aoi_max: int, N: int, embed_dim: int
     raise ValueError(f"sensors.learner={kind!r} has no mixer: choose one of {MIXERS}")
 
 
-class MixingLearner(DQNLearner):
-    """`DQNLearner` for the sensor group with a mixed joint value (`sensors.learner=vdn|qmix`).
-
-    Only the loss and the reward it learns from differ: exploration, target updates, the optimizer
-    (over the buoys' networks and the mixer together), the replay buffer and the checkpoint state
-    are the independent learner's."""
-
-    def _make_loss(self):
-        c, k, e = self.cfg, self.keys, self.env_cfg
-        mixer = mixer_network(c.learner, e.n_sensors, e.aoi_max, e.N, c.mixing_embed_dim, self.device)
-        loss = QMixerLoss(self.greedy, mixer, action_space="categorical", delay_value=True,
-                          loss_function=c.loss_function)
-        loss.set_keys(action_value=k["action_value"], action=k["action"], local_value=k["chosen_action_value"],
-                      global_value=("team", "chosen_action_value"), reward=("team", "reward"),
-                      done="done", terminated="terminated")
-        loss.make_value_estimator(ValueEstimators.TD0, gamma=c.gamma)
-        return loss
-
-    def _value_params(self) -> list[torch.Tensor]:
-        return [*self.loss.local_value_network_params.values(True, True),
-                *self.loss.mixer_network_params.values(True, True)]
-
-    def _learns_from(self) -> str:
-        return "team"  # ("next", "team", "reward") and the env's own done flags
+def mixing_loss(greedy, cfg, keys: dict, env_cfg, device) -> QMixerLoss:
+    """TorchRL's QMixerLoss over the buoys' greedy networks and a `sensors.learner` mixer, on the
+    window's team reward ("team", "reward") and the env's own done flags. Only the loss and the reward
+    it learns from differ from the independent learner's (learners/dqn.py): exploration, target
+    updates, the optimizer (over the buoys' networks and the mixer together), the replay buffer and
+    the checkpoint state are the same."""
+    mixer = mixer_network(cfg.learner, env_cfg.n_sensors, env_cfg.aoi_max, env_cfg.N, cfg.mixing_embed_dim, device)
+    loss = QMixerLoss(greedy, mixer, action_space="categorical", delay_value=True, loss_function=cfg.loss_function)
+    loss.set_keys(action_value=keys["action_value"], action=keys["action"], local_value=keys["chosen_action_value"],
+                  global_value=("team", "chosen_action_value"), reward=("team", "reward"),
+                  done="done", terminated="terminated")
+    loss.make_value_estimator(ValueEstimators.TD0, gamma=cfg.gamma)
+    return loss
 
 
-__all__ = ["MIXERS", "MixingLearner", "WithTeamState", "mixer_network"]
+def mixing_params(loss: QMixerLoss) -> list[torch.Tensor]:
+    """The trained parameters of a mixing loss: the buoys' networks and the mixer."""
+    return [*loss.local_value_network_params.values(True, True), *loss.mixer_network_params.values(True, True)]
+
+
+__all__ = ["MIXERS", "WithTeamState", "mixer_network", "mixing_loss", "mixing_params"]

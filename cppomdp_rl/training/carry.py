@@ -4,7 +4,7 @@ A Table II run trains for hours longer than a machine may be held, and its `last
 of MB, almost all replay buffer (docs/performance.md, "Checkpoints"). `pack` writes the run's
 config and its last checkpoint less the buffers: networks, optimizers, ε, counters, torch's RNG
 and the training curves, a few MB, small enough for the repository. A study finds the packed run
-in `<study.stopped_dir>/<study>/<run>/` and resumes it (cppomdp_rl/study.py, `plan`); a plain run
+in `<study.stopped_dir>/<study>/<run>/` and resumes it (cppomdp_rl/studies/training_study.py, `plan`); a plain run
 resumes it with `resume=<a copy of the folder>`.
 
 What it gives up. Every phase starts by emptying its group's buffer (`clear_buffer_each_phase`)

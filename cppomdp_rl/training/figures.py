@@ -71,7 +71,7 @@ def training_curve(curves: list[tuple[str, dict]], path: Path, title: str) -> pl
 
 
 # ---------------------------------------------------------------------------- seeds pooled
-# The reproduction summary's figures (cppomdp_rl/reproduction.py): one panel per task × strategy,
+# The reproduction summary's figures (cppomdp_rl/studies/reproduction.py): one panel per task × strategy,
 # each built from a list with one entry per seed.
 SEED_MARKER = {"marker": "o", "ms": 5, "ls": "none", "mfc": "#f2a541", "mec": "black", "mew": 0.6, "zorder": 3}
 

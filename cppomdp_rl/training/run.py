@@ -15,22 +15,28 @@ import torch
 from omegaconf import OmegaConf
 
 from ..config import TrainConfig, validate
+from ..config.keys import CONTEXT_SECTIONS, RESUME_OVERRIDES
 from ..machine import cpu_name, native_bf16, resolve_precision
 from . import checkpoint, figures
 from .evaluation import evaluate, evaluation_seed
 from .trainer import Trainer, curve
 
 CONFIG_FILE = "config.yaml"
-RESUME_OVERRIDES = ("threads", "progress")  # cannot change what a run computes: a resume may set them
 
 
-def load_run_config(run_dir: Path, key: str = "resume") -> TrainConfig:
-    """A run's validated config.yaml; a ValueError naming `key` (the option that gave `run_dir`) without one."""
+def load_run_config(run_dir: Path, key: str = "resume", schema: type = TrainConfig) -> TrainConfig:
+    """A run's validated config.yaml as a `schema` (TrainConfig, or the train command's extension of
+    it); a ValueError naming `key` (the option that gave `run_dir`) without one. The sections that
+    say where the run belongs (keys.CONTEXT_SECTIONS: the study) are read only where `schema` has them."""
     path = Path(run_dir) / CONFIG_FILE
     if not path.is_file():
         raise ValueError(f"{key}={str(run_dir)!r} is invalid: no {CONFIG_FILE} in that directory")
-    schema = OmegaConf.structured(TrainConfig)
-    return validate(OmegaConf.to_object(OmegaConf.merge(schema, OmegaConf.load(path))))
+    saved = OmegaConf.load(path)
+    known = set(schema.__dataclass_fields__)
+    for section in CONTEXT_SECTIONS:
+        if section in saved and section not in known:
+            saved.pop(section)
+    return validate(OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(schema), saved)))
 
 
 def check_resume_overrides(overrides: list[str]) -> None:
@@ -85,7 +91,7 @@ def run_experiment(cfg: TrainConfig, run_dir: Path) -> dict:
     cfg.precision = resolve_precision(cfg.precision, cfg.device)  # written resolved: a resume keeps it
     if resume:
         run_dir = Path(cfg.resume)
-        saved = load_run_config(run_dir)  # validated before anything is written
+        saved = load_run_config(run_dir, schema=type(cfg))  # validated before anything is written
         for key in RESUME_OVERRIDES:
             setattr(saved, key, getattr(cfg, key))
         cfg = saved
@@ -155,7 +161,7 @@ def write_outputs(cfg: TrainConfig, trainer: Trainer, learned: dict, planner: di
     name = f"{cfg.strategy.name.upper()} · {cfg.env.task}"
     curves = [(p.tag, curve(trainer.curves[p.index], max(50, len(trainer.curves[p.index]) // 40)))
               for p in trainer.phases]
-    # Every training episode's N_step by phase, for curves pooled over seeds (cppomdp_rl/reproduction.py).
+    # Every training episode's N_step by phase, for curves pooled over seeds (cppomdp_rl/studies/reproduction.py).
     np.savez_compressed(run_dir / "training_curves.npz",
                         **{p.tag: np.asarray(trainer.curves[p.index], dtype=np.int16) for p in trainer.phases})
     if cfg.figures:
@@ -174,7 +180,7 @@ def write_outputs(cfg: TrainConfig, trainer: Trainer, learned: dict, planner: di
         import matplotlib.pyplot as plt
 
         plt.close("all")
-        from ..render import video
+        from ..viz.render import video
 
         seed = evaluation_seed(cfg.seed)  # one test episode on one grid
         frames = video(cfg.env, trainer.learners["robot"].greedy, trainer.final_sender(seed), seed,

@@ -1,4 +1,4 @@
-"""The training run: phases from the round scheduler, each a collector → replay buffer → DQN loop.
+"""The training run: phases from the round scheduler, each a collector → learner (learners/base.py) loop.
 
 A phase is cut into chunks of `budget.checkpoint_every` episodes. Every chunk starts from freshly
 reset grids seeded from (seed, phase, chunk) and ends with a checkpoint, so a run resumed from any
@@ -22,22 +22,17 @@ from torchrl.collectors import Collector
 from torchrl.record.loggers.tensorboard import TensorboardLogger
 from tqdm.auto import tqdm
 
-from ..config import TrainConfig, flat_dict
+from ..config import TrainConfig, strategy_of
+from ..config.keys import LATER_DEFAULTS, RETIRED, TRAJECTORY_FREE, flatten
 from ..envs import CPPOMDPEnv
 from ..envs.sensor_decision_env import SensorDecisionEnv
-from ..learners.dqn import DQNLearner, make_learner
+from ..learners import Learner, make_learner
 from ..machine import resolve_precision
-from ..strategies import strategy_of
 from . import checkpoint, demonstrations
 from .evaluation import evaluate, evaluation_seed
 from .rounds import Phase, schedule
 
 FORMAT = 2  # 2: the run's identity, the training time so far and a checksum (checkpoint.py)
-# The config keys that cannot change the training trajectory: left out of the run's identity, so
-# that a resume may run with other threads or progress bar, or a config.yaml's evaluation size edited.
-FREE_KEYS = ("resume", "progress", "threads", "figures", "env_backend", "budget.n_test", "budget.planner_n_test",
-             "budget.eval_envs", "study.name", "study.run", "study.runs_dir", "study.results_dir", "study.page",
-             "study.stopped_dir", "study.keep_policies")
 
 
 class Interrupted(RuntimeError):
@@ -63,23 +58,15 @@ class ResumableTensorboardLogger(TensorboardLogger):
         return SummaryWriter(log_dir=os.path.join(self.log_dir, self.exp_name), purge_step=self.purge_step)
 
 
-# Keys added to the schema after runs were checkpointed, left out of the identity at these values
-# (which keep the old behaviour), so that those checkpoints still resume.
-LATER_DEFAULTS = {f"{g}.{k}": v for g in ("robot", "sensors")
-                  for k, v in (("learner", "independent"), ("credit", "window"), ("mixing_embed_dim", 32))}
-LATER_DEFAULTS["compile"] = False
-LATER_DEFAULTS["budget.curve_n_test"] = 0
-LATER_DEFAULTS.update({f"{g}.{k}": v for g in ("robot", "sensors") for k, v in (
-    ("demo_planner", None), ("demo_episodes", 1_000), ("demo_share", 0.25), ("demo_margin", 0.8),
-    ("demo_weight", 1.0), ("demo_pretrain_steps", 0))})
-
-
 def run_identity(cfg: TrainConfig) -> dict:
     """What a checkpoint must match to be resumed: experiment, strategy and a hash of every config
-    key that fixes the trajectory (a checkpoint copied from another run, or an edited config.yaml)."""
+    key that fixes the trajectory (a checkpoint copied from another run, or an edited config.yaml):
+    the run's own keys (TrainConfig's; not the study it belongs to) less config/keys.py's free ones."""
     ideal = not cfg.env.link.active  # the paper's link: checkpoints from before env.link keep their identity
-    fixed = {k: v for k, v in flat_dict(cfg).items() if k not in FREE_KEYS and not (ideal and k.startswith("env.link."))
+    own = {k: v for k, v in flatten(cfg).items() if k.split(".", 1)[0] in TrainConfig.__dataclass_fields__}
+    fixed = {k: v for k, v in own.items() if k not in TRAJECTORY_FREE and not (ideal and k.startswith("env.link."))
              and not (k in LATER_DEFAULTS and v == LATER_DEFAULTS[k])}
+    fixed.update(RETIRED)
     config = hashlib.sha256(json.dumps(fixed, sort_keys=True, default=str).encode()).hexdigest()
     return {"experiment": cfg.experiment, "strategy": cfg.strategy.name, "config_sha256": config}
 
@@ -95,15 +82,6 @@ def check_identity(state: dict, cfg: TrainConfig, path: Path) -> None:
     if wrong:
         raise checkpoint.CheckpointError(f"checkpoint {path} belongs to another run: {', '.join(wrong)}; "
                                          "resume= continues only the run that wrote it, with its own config.yaml")
-
-
-def zero_unfilled(learner: DQNLearner) -> None:
-    """The replay storage is allocated with torch.empty: its rows past len(buffer) (never written, or
-    left by a phase whose buffer was emptied) hold whatever memory held. Zeroed before a checkpoint,
-    so identical runs write identical buffers; sampling reads only the first len(buffer) rows."""
-    storage = learner.buffer.storage
-    if storage.initialized and len(storage) < storage.max_size:
-        storage._storage[len(storage):].zero_()
 
 
 # A buffer-free copy of the checkpoint at the last phase boundary (a few MB): the newest state a
@@ -148,8 +126,6 @@ class Trainer:
 
     # ------------------------------------------------------------------ state
     def state(self) -> dict:
-        for learner in self.learners.values():
-            zero_unfilled(learner)
         return {
             "format": FORMAT,
             "identity": run_identity(self.cfg),
@@ -233,10 +209,7 @@ class Trainer:
         cfg, b = self.cfg, self.cfg.budget
         learner = self.learners[phase.group]
         if self.phase_episodes == 0:
-            if learner.cfg.reset_between_rounds and phase.round > 1:
-                learner.reset_parameters()
-            elif learner.cfg.clear_buffer_each_phase:
-                learner.buffer.empty()
+            learner.start_phase(phase.round)
             if learner.demos is not None:  # the planner plays first (DQfD), on the training clock
                 demonstrations.collect(cfg, learner, self.sender_for, phase, self.records[phase.index])
         bar = tqdm(total=phase.episodes, initial=self.phase_episodes, disable=not cfg.progress, dynamic_ncols=True,
@@ -294,13 +267,10 @@ class Trainer:
                 else ", phase done")
         return f"{phase.tag}: {done} / {phase.episodes} episodes, {wall / 60:.1f} min{rest}{mean}"
 
-    def run_chunk(self, phase: Phase, learner: DQNLearner, chunk: int, target: int, bar) -> int:
+    def run_chunk(self, phase: Phase, learner: Learner, chunk: int, target: int, bar) -> int:
         cfg, b = self.cfg, self.cfg.budget
         seed = chunk_seed(cfg.seed, phase.index, chunk)
-        if learner.cfg.prioritized:
-            # TorchRL's PrioritizedSampler draws from numpy's global generator, which no checkpoint
-            # holds: seeded per chunk, a run resumed at a chunk boundary samples as the uninterrupted one.
-            np.random.seed(seed)
+        learner.start_chunk(seed)
         num_envs, frames_per_env = b.collector_shape(phase.group)
         env = CPPOMDPEnv(cfg.env, num_envs=num_envs, device=self.device, seed=seed, backend=cfg.env_backend)
         if phase.group == "robot":
@@ -369,7 +339,7 @@ class Trainer:
 
     def hparams(self) -> dict:
         out = {}
-        for k, v in flat_dict(self.cfg).items():
+        for k, v in flatten(self.cfg).items():
             out[k] = v if isinstance(v, (int, float, str, bool)) else str(v)
         return out
 

@@ -56,7 +56,7 @@ class LinkConfig:
         return 0.0
 
     def validate(self, channel: str, K: int) -> None:
-        from ..config import finite_in
+        from ..checks import finite_in
 
         def need(ok: bool, key: str, allowed: str) -> None:
             if not ok:

@@ -1,17 +1,8 @@
-"""Render episodes as GIF or MP4: what the world was, what the robot believed, what the channel did.
+"""Episodes as frames, GIF or MP4: what the world was, what the robot believed, what the channel did.
 
-    python -m cppomdp_rl.render run_dir=experiments/results/reproduce/cjcc_debris_s0 episodes=2 out=episode.gif
-    python -m cppomdp_rl.render robot=oracle sender=closest env.task=muling seed=3 out=muling.mp4
-    python -m cppomdp_rl.render robot=random sender=aloha env.channel=distributed out=aloha.gif
-
-With run_dir, the run's saved policies (checkpoints/policy.pt) act greedily with the sender of its
-last phase, on the run's own env config (`robot=oracle|belief|random` swaps the robot, as in
-`cppomdp_rl.evaluate`); without it, `robot` (default oracle) plays with the heuristic `sender` on
-`env.*`. One grid plays `skip` + `episodes` episodes one after another from `seed`, exactly as
-`python -m cppomdp_rl.evaluate ... n_test=<skip + episodes> num_envs=1 seed=<seed>` plays them, and
-the last `episodes` are written, each to its own file: out=episode.gif gives episode_0.gif,
-episode_1.gif, ... (episode_<skip>.gif first with skip).
-
+`record` plays episodes on one grid exactly as the evaluation plays them, `Renderer` draws them,
+`write` encodes them, `video` gives one episode in TensorBoard's layout (training's end-of-run
+video). The command that renders a run or a planner is cppomdp_rl/cli/render.py.
 A frame is one slot k = 0 … N_step (N_step + 1 frames: the initial state, then one per slot), in
 three panels:
 
@@ -31,19 +22,15 @@ with "slot k / N_step" above them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
-import hydra
 import numpy as np
 import torch
-from hydra.core.config_store import ConfigStore
 
-from .cli import run_cli
-
-from .envs import CPPOMDPEnv, EnvConfig
-from .envs.grid import FREE, OBSTACLE, TARGET, UNKNOWN
+from ..envs import CPPOMDPEnv, EnvConfig
+from ..envs.grid import FREE, OBSTACLE, TARGET, UNKNOWN
 
 FORMATS = (".gif", ".mp4")
 
@@ -67,28 +54,6 @@ SUB = 4  # image pixels per cell side in the map images (the checkerboard of unk
 FIG_INCHES = (9.6, 3.6)  # at dpi 80: 768 x 288 pixels (multiples of 16, as video codecs want)
 PANELS = {"true": (0.02, 0.04, 0.30, 0.80), "belief": (0.35, 0.04, 0.30, 0.80),
           "channel": (0.68, 0.04, 0.30, 0.80)}
-
-
-@dataclass
-class RenderConfig:
-    run_dir: Optional[str] = None
-    # "random", "oracle" or "belief"; omitted: the run's learned robot with run_dir, the oracle
-    # planner without (as in cppomdp_rl.evaluate).
-    robot: Optional[str] = None
-    sender: str = "closest"  # without run_dir: a heuristic sender name
-    episodes: int = 1
-    skip: int = 0  # episodes played (not written) before the first one written, which is episode_<skip>
-    seed: int = 12345
-    out: str = "episode.gif"  # .gif or .mp4; episode i goes to <stem>_<i><suffix>, outside any run folder
-    overwrite: bool = False  # the episode files may replace existing ones
-    fps: float = 4.0
-    dpi: int = 80
-    device: str = "cpu"
-    env_backend: str = "auto"
-    env: EnvConfig = field(default_factory=EnvConfig)
-
-
-ConfigStore.instance().store(name="render_schema", node=RenderConfig)
 
 
 # ---------------------------------------------------------------------------- recording
@@ -134,7 +99,7 @@ def record(env_cfg: EnvConfig, robot, sender, episodes: int, seed: int, device: 
 
     env = CPPOMDPEnv(env_cfg, num_envs=1, device=device, seed=seed, backend=backend)
     if isinstance(robot, str):
-        from .planners import PLANNERS
+        from ..planners import PLANNERS
 
         robot = PLANNERS[robot](env)
     policy = TensorDictSequential(robot, sender)
@@ -350,66 +315,3 @@ def video(env_cfg: EnvConfig, robot, sender, seed: int, dpi: int = 40, device: s
         return r.frames(ep).transpose(0, 3, 1, 2)[None]
     finally:
         r.close()
-
-
-# ---------------------------------------------------------------------------- CLI
-def check(rc: RenderConfig) -> None:
-    from .config import MAX_SEED, check_device
-    from .evaluate import ROBOTS
-
-    if not isinstance(rc.episodes, int) or rc.episodes < 1:
-        raise ValueError(f"episodes={rc.episodes!r} is invalid: must be an integer >= 1")
-    if not isinstance(rc.skip, int) or rc.skip < 0:
-        raise ValueError(f"skip={rc.skip!r} is invalid: must be an integer >= 0")
-    if not 0 <= rc.seed <= MAX_SEED:
-        raise ValueError(f"seed={rc.seed!r} is invalid: must be an integer in [0, 2**63-1]")
-    if Path(rc.out).suffix not in FORMATS:
-        raise ValueError(f"out={rc.out!r} is invalid: must end in one of {FORMATS}")
-    if not (isinstance(rc.fps, (int, float)) and 0 < rc.fps <= 60):
-        raise ValueError(f"fps={rc.fps!r} is invalid: must be in (0, 60]")
-    if not isinstance(rc.dpi, int) or not 16 <= rc.dpi <= 400:
-        raise ValueError(f"dpi={rc.dpi!r} is invalid: must be an integer in [16, 400]")
-    if rc.robot is not None and rc.robot not in ROBOTS:
-        raise ValueError(f"robot={rc.robot!r} is invalid: must be one of {ROBOTS} (or omitted with run_dir)")
-    check_device(rc.device)
-    from .cli import check_output
-
-    check_output("out", episode_paths(rc.out, rc.skip, rc.episodes), rc.overwrite)
-
-
-def run(rc: RenderConfig) -> list[tuple[Path, Episode]]:
-    from .planners import RandomRobot
-    from .senders import make_sender
-
-    check(rc)
-    if rc.run_dir:
-        from .evaluate import load_run
-
-        cfg, learned, sender_for = load_run(Path(rc.run_dir), rc.device)
-        env_cfg, sender, name = cfg.env, sender_for(rc.seed), rc.robot or "learned"
-    else:
-        env_cfg, name = rc.env.validate(), rc.robot or "oracle"
-        sender, learned = make_sender(rc.sender, env_cfg, seed=rc.seed), None
-    robot = learned if name == "learned" else RandomRobot(seed=rc.seed) if name == "random" else name
-    episodes = record(env_cfg, robot, sender, rc.skip + rc.episodes, rc.seed, rc.device, rc.env_backend)
-    renderer, written = Renderer(env_cfg, rc.dpi), []
-    try:
-        for path, ep in zip(episode_paths(rc.out, rc.skip, rc.episodes), episodes[rc.skip:]):
-            write(path, renderer.frames(ep), rc.fps)
-            print(f"{path}: N_step {ep.n_step} ({'success' if ep.success else 'not finished'}), "
-                  f"{ep.n_step + 1} frames, {ep.collisions} collision slots")
-            written.append((path, ep))
-    finally:
-        renderer.close()
-    return written
-
-
-@hydra.main(version_base="1.3", config_path="../conf", config_name="render")
-def main(cfg) -> None:
-    run_cli(run, cfg, "rendering stopped by a signal")  # the files already written stay, complete
-
-
-if __name__ == "__main__":
-    from .cli import hydra_entry
-
-    hydra_entry(main)

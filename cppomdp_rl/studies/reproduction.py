@@ -1,11 +1,11 @@
 """The paper's table and figures from a reproduction study's kept runs (conf/study/reproduce.yaml,
 conf/study/paper_budget.yaml): `study.summary` names `summarize`, which the study calls after its
-page, and `python -m cppomdp_rl.report --study reproduce` calls again without training anything.
+page, and `python -m cppomdp_rl.cli.report --study reproduce` calls again without training anything.
 
 Writes, in the study's results folder: summary.csv and summary.md (N_step mean, 5/25/50/75/95
 percentiles and success per setting and seed, the oracle planner's row from the OC runs of seed 0,
 the paper's medians beside them; then seeds pooled: IQM and success with stratified bootstrap CIs
-and the probability of improvement of CJCC / DJCC over CC and RC, cppomdp_rl.seed_stats) and the
+and the probability of improvement of CJCC / DJCC over CC and RC, cppomdp_rl.studies.seed_stats) and the
 figures, seeds pooled: n_step_boxplots.png (Fig. 6), heatmaps_visits.png and heatmaps_blocks.png
 (Figs. 7-8), training_curves.png (Fig. 5).
 """
@@ -106,7 +106,7 @@ def write_figures(by_seed: dict, visits: dict, blocks: dict, curves: dict, out: 
     Fig. 5 (training_curves.png, from the runs that kept their training curves), seeds pooled."""
     import matplotlib.pyplot as plt
 
-    from .training import figures as fg
+    from ..training import figures as fg
 
     samples = {t: {s.upper(): v for (task, s), v in by_seed.items() if task == t} for t in TASKS}
     fg.boxplot_grid(samples, out / "n_step_boxplots.png", "N_step on the test episodes, seeds pooled")

@@ -53,9 +53,8 @@ def quiet_torchrl() -> None:
 def run_cli(run: Callable, cfg, interrupted: str) -> None:
     """`run(cfg as a dataclass)`; a ValueError or CheckpointError exits 2 naming the problem, and a
     KeyboardInterrupt exits 130 with `interrupted` instead of a traceback."""
-    from .training.checkpoint import CheckpointError
-
-    from .config import reject_unknown_keys
+    from ..config import reject_unknown_keys
+    from ..training.checkpoint import CheckpointError
 
     quiet_torchrl()
     try:

@@ -1,18 +1,18 @@
 """Evaluate a robot policy with a sender over N episodes; print N_step statistics.
 
-    python -m cppomdp_rl.evaluate robot=oracle sender=closest env.task=debris n_test=1000
-    python -m cppomdp_rl.evaluate robot=random env.channel=distributed sender=aloha
-    python -m cppomdp_rl.evaluate robot=belief sender=closest env.task=muling n_test=10000
-    python -m cppomdp_rl.evaluate run_dir=outputs/cjcc_muling/<time> n_test=10000 seed=7
+    python -m cppomdp_rl.cli.evaluate robot=oracle sender=closest env.task=debris n_test=1000
+    python -m cppomdp_rl.cli.evaluate robot=random env.channel=distributed sender=aloha
+    python -m cppomdp_rl.cli.evaluate robot=belief sender=closest env.task=muling n_test=10000
+    python -m cppomdp_rl.cli.evaluate run_dir=outputs/cjcc_muling/<time> n_test=10000 seed=7
 
 With run_dir, the run's saved policies (checkpoints/policy.pt) act greedily with the sender of
 its last phase, on the run's own env config (`robot=belief` swaps the learned robot for the belief
 planner, to see what the learned sender's deliveries are worth to it); `out=<file.json>` also
 writes the figures as JSON.
 
-    python -m cppomdp_rl.evaluate -m +study=belief_planner
+    python -m cppomdp_rl.cli.evaluate -m +study=belief_planner
 
-runs an evaluation study (cppomdp_rl/evaluation_study.py): one row per job, then its table and page.
+runs an evaluation study (cppomdp_rl/studies/evaluation_study.py): one row per job, then its table and page.
 """
 
 from __future__ import annotations
@@ -25,13 +25,14 @@ from typing import Optional
 import hydra
 from hydra.core.config_store import ConfigStore
 
-from .cli import run_cli
-
-from .envs import EnvConfig
-from .evaluation_study import EvaluationStudyConfig, done, row_path, write_row
-from .planners import PLANNERS, RandomRobot
-
-ROBOTS = ("random", *PLANNERS)
+from ..config import MAX_SEED, check_device
+from ..envs import EnvConfig
+from ..planners import ROBOTS, RandomRobot
+from ..senders import make_sender
+from ..studies.evaluation_study import EvaluationStudyConfig, done, row_path, write_row
+from ..training.evaluation import evaluate
+from ..training.load import load_run
+from .common import check_output, run_cli
 
 
 @dataclass
@@ -48,7 +49,7 @@ class EvaluateConfig:
     device: str = "cpu"
     env_backend: str = "auto"  # the simulator's step (see TrainConfig.env_backend)
     threads: int = 0  # torch intra-op threads, as in training; 0 keeps torch's default
-    out: Optional[str] = None  # a new .json file outside any run folder (cli.check_output)
+    out: Optional[str] = None  # a new .json file outside any run folder (cli/common.py: check_output)
     overwrite: bool = False  # out= may replace an existing file
     env: EnvConfig = field(default_factory=EnvConfig)
     study: EvaluationStudyConfig = field(default_factory=EvaluationStudyConfig)
@@ -57,45 +58,7 @@ class EvaluateConfig:
 ConfigStore.instance().store(name="evaluate_schema", node=EvaluateConfig)
 
 
-def load_run(run_dir: Path, device: str = "cpu"):
-    """(TrainConfig, robot greedy policy, sender factory) of a finished run: its greedy networks
-    and saved weights only, without a Trainer (no optimizer, replay buffer or global seeding)."""
-    from .learners.dqn import greedy_policy
-    from .strategies import strategy_of
-    from .training import checkpoint
-    from .training.rounds import schedule
-    from .training.run import load_run_config
-
-    cfg = load_run_config(run_dir, key="run_dir")
-    cfg.device = device
-    policy = Path(run_dir) / "checkpoints" / "policy.pt"
-    if not policy.is_file() and (Path(run_dir) / "results.json").is_file():
-        raise checkpoint.CheckpointError(
-            f"{run_dir} holds a finished run's results but not its policies ({policy}): a run kept without "
-            "weights; its training folder (<study.runs_dir>/<study>/<run>) has them, or train it again "
-            "(docs/results_policy.md)")
-    state = checkpoint.load(policy, allow_unchecked=True)  # committed runs predate checksums
-    groups = ("robot", "sensors") if cfg.strategy.learn_sensors else ("robot",)
-    import torch
-
-    with torch.random.fork_rng(devices=[]):  # initialising the networks leaves the caller's generator as it was
-        policies = {g: greedy_policy(g, getattr(cfg, g), cfg.env, device, cfg.precision) for g in groups}
-    for g, policy in policies.items():
-        policy.load_state_dict(state[g])
-    b = cfg.budget
-    last = schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes)[-1]
-    strategy = strategy_of(cfg)
-    return cfg, policies["robot"], lambda seed: strategy.sender_for(last, policies, cfg, seed)
-
-
 def run(ec: EvaluateConfig) -> dict:
-    from .senders import make_sender
-    from .training.evaluation import evaluate
-
-    from .config import MAX_SEED, check_device
-
-    from .cli import check_output
-
     for key in ("n_test", "num_envs"):
         if getattr(ec, key) < 1:
             raise ValueError(f"{key}={getattr(ec, key)!r} is invalid: must be >= 1")
@@ -151,7 +114,7 @@ def study_row(ec: EvaluateConfig, env_cfg: EnvConfig, robot: str):
     if ec.study.name is None:
         return None
     if ec.study.kind != "evaluation":
-        raise ValueError(f"study.kind={ec.study.kind!r} is invalid: `python -m cppomdp_rl.evaluate` runs "
+        raise ValueError(f"study.kind={ec.study.kind!r} is invalid: `python -m cppomdp_rl.cli.evaluate` runs "
                          "evaluation studies ('evaluation'); training studies run with `python -m cppomdp_rl`")
     if not ec.study.information:
         raise ValueError("study.information='' is invalid: an evaluation study's variant labels its row")
@@ -159,12 +122,12 @@ def study_row(ec: EvaluateConfig, env_cfg: EnvConfig, robot: str):
     return path, done(path, ec)
 
 
-@hydra.main(version_base="1.3", config_path="../conf", config_name="evaluate")
+@hydra.main(version_base="1.3", config_path="../../conf", config_name="evaluate")
 def main(cfg) -> None:
     run_cli(run, cfg, "evaluation stopped by a signal; nothing written")  # out= is written last
 
 
 if __name__ == "__main__":
-    from .cli import hydra_entry
+    from .common import hydra_entry
 
     hydra_entry(main)

@@ -12,8 +12,8 @@ Each run trains in `<study.runs_dir>/<name>/<run>/` (checkpoints with replay buf
 not for the repository). When the sweep ends, `StudyCallback` keeps every finished run's small
 artefacts in `<study.results_dir>/<name>/<run>/` (with its greedy policies unless the study sets
 `study.keep_policies: false`, docs/results_policy.md) and writes the study's report there and its
-page, `<study.page>/<name>.md` (cppomdp_rl/report.py), then calls the study's own summary, if it
-names one (`study.summary`: the reproduction's table and figures, cppomdp_rl/reproduction.py), and
+page, `<study.page>/<name>.md` (cppomdp_rl/studies/report.py), then calls the study's own summary, if it
+names one (`study.summary`: the reproduction's table and figures, cppomdp_rl/studies/reproduction.py), and
 adds an entry to its PROVENANCE.md: when, the command, the commit, the machine, the runs it kept.
 
 Re-running a study trains only what is missing: a run already kept, or finished in its training
@@ -25,7 +25,6 @@ stopped before its first checkpoint is set aside and started afresh.
 
 from __future__ import annotations
 
-import importlib
 import json
 import os
 import platform
@@ -33,52 +32,27 @@ import shutil
 import subprocess
 import sys
 import time
-from dataclasses import asdict
 from pathlib import Path
 from typing import Any, Optional
 
-from .config import TrainConfig
-from .machine import cpu_name, resolve_precision
-from .report import flatten
+from ..config import CONF_DIR
+from ..machine import cpu_name
+from .compare import differences, disagreement
+from .config import StudyRunConfig, summary_function
 
-# Keys that do not change what a run computes or where it is kept in the comparison with a finished run.
-NOT_COMPARED = ("resume", "progress", "threads", "figures", "env_backend")
 KEPT_FILES = ("config.yaml", "results.json", "n_step_test.npy", "training_curves.npz", "belief_planner.json",
               "q_gap.json")
 
 
-def kept_dir(cfg: TrainConfig) -> Path:
+def kept_dir(cfg: StudyRunConfig) -> Path:
     return Path(cfg.study.results_dir) / cfg.study.name / cfg.study.run
 
 
-def stopped_dir(cfg: TrainConfig) -> Path:
+def stopped_dir(cfg: StudyRunConfig) -> Path:
     return Path(cfg.study.stopped_dir) / cfg.study.name / cfg.study.run
 
 
-def differences(recorded: dict, wanted: dict) -> dict:
-    """{key: (recorded value, wanted value)} over the keys a recorded config holds and the flattened
-    `wanted` config has, where they differ (keys that compute nothing and study.* left out), sorted."""
-    out = {}
-    for key, value in sorted(flatten(recorded).items()):
-        if key in NOT_COMPARED or key.startswith("study.") or key not in wanted:
-            continue
-        want = wanted[key]
-        if key == "precision":  # a run records `auto` resolved (machine.resolve_precision)
-            want = resolve_precision(want, wanted.get("device", "cpu"))
-        if value != want:
-            out[key] = (value, want)
-    return out
-
-
-def disagreement(recorded: dict, cfg: TrainConfig) -> Optional[str]:
-    """The first config key on which a finished run's recorded config and `cfg` differ, as
-    'key=recorded (study: wanted)'; None when they agree on every key the record holds."""
-    for key, (value, want) in differences(recorded, flatten(asdict(cfg))).items():
-        return f"{key}={value!r} (the study: {want!r})"
-    return None
-
-
-def plan(cfg: TrainConfig, run_dir: Path) -> tuple[str, Any]:
+def plan(cfg: StudyRunConfig, run_dir: Path) -> tuple[str, Any]:
     """What a study's job does in `run_dir`: ("done", results) when the run is finished (kept or
     in its training folder), ("resume", run_dir) after a checkpoint, else ("fresh", run_dir).
     A ValueError, before anything is written, when a finished run was made with another config."""
@@ -97,7 +71,7 @@ def plan(cfg: TrainConfig, run_dir: Path) -> tuple[str, Any]:
         return "resume", run_dir
     set_aside_unstarted(run_dir)
     packed = stopped_dir(cfg)
-    from .training import carry
+    from ..training import carry
 
     if carry.is_stopped(packed):  # packed on another machine (`report --study NAME --pack-from RUNS_DIR`)
         check_stopped_config(packed, cfg)
@@ -107,7 +81,7 @@ def plan(cfg: TrainConfig, run_dir: Path) -> tuple[str, Any]:
     return "fresh", run_dir
 
 
-def check_stopped_config(run_dir: Path, cfg: TrainConfig) -> None:
+def check_stopped_config(run_dir: Path, cfg: StudyRunConfig) -> None:
     from omegaconf import OmegaConf
 
     saved = run_dir / "config.yaml"
@@ -148,21 +122,11 @@ def keep(run_dir: Path, dest: Path, policies: bool = True) -> None:
     tmp.rename(dest)
 
 
-def summary_function(spec: str):
-    """The function a study's `summary: 'module:function'` names, or None when it does not import."""
-    module, _, name = spec.partition(":")
-    try:
-        fn = getattr(importlib.import_module(module), name, None) if module and name else None
-    except ImportError:
-        return None
-    return fn if callable(fn) else None
-
-
 def study_setting(name: str, key: str, default: Any = None) -> Any:
     """The `study.<key>` that conf/study/<name>.yaml sets, or `default`."""
     from omegaconf import OmegaConf
 
-    path = Path(__file__).resolve().parent.parent / "conf" / "study" / f"{name}.yaml"
+    path = CONF_DIR / "study" / f"{name}.yaml"
     return OmegaConf.load(path).get("study", {}).get(key, default) if path.is_file() else default
 
 
@@ -174,7 +138,7 @@ def study_summary(name: str) -> Optional[str]:
 def add_provenance(out: Path, kept: list[str], command: Optional[str] = None, what: str = "runs kept") -> None:
     """One entry in <out>/PROVENANCE.md per call that kept runs (or added an evaluation study's rows):
     a later call may only add runs."""
-    root = Path(__file__).resolve().parent.parent
+    root = CONF_DIR.parent
     git = lambda *a: subprocess.run(["git", *a], capture_output=True, text=True, cwd=root).stdout.strip()  # noqa: E731
     dirty = git("status", "--porcelain", "--untracked-files=no", "--", "cppomdp_rl", "conf", "pyproject.toml")
     path = out / "PROVENANCE.md"
@@ -189,7 +153,7 @@ def add_provenance(out: Path, kept: list[str], command: Optional[str] = None, wh
 
 
 def write_outputs(name: str, out: Path, page_dir: Optional[Path], summary: Optional[str] = None) -> None:
-    """From a study's kept runs in `out`: its report and page (cppomdp_rl/report.py), then its own summary."""
+    """From a study's kept runs in `out`: its report and page (cppomdp_rl/studies/report.py), then its own summary."""
     from . import report
 
     report.write_study(name, out, page_dir / f"{name}.md" if page_dir else None)
@@ -228,7 +192,7 @@ def pack_stopped(name: str, runs_dir: Path, stopped_root: Path, exact: bool = Fa
     into `stopped_root/<name>/<run>/` without replay buffers (training/carry.py), so that the study
     continues them on another machine; with `exact`, from their last phase boundary. Returns (run,
     where it stood) for each, None where `exact` found no phase boundary checkpoint (carry.pack)."""
-    from .training import carry
+    from ..training import carry
 
     packed = []
     for last in sorted((runs_dir / name).glob("*/checkpoints/last.pt")):

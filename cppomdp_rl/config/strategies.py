@@ -46,8 +46,8 @@ class Strategy:
     def sender_for(self, phase, policies: dict, cfg, seed: int):
         """The sensors' policy in `phase`: the learned sensors' greedy policy (`policies["sensors"]`)
         once they have trained, else this strategy's predetermined sender."""
-        from .senders import make_sender
-        from .senders.base import CommSlotsOnly
+        from ..senders import make_sender
+        from ..senders.base import CommSlotsOnly
 
         if phase.sensors_from == "learned":
             return CommSlotsOnly(policies["sensors"])

@@ -1,6 +1,6 @@
 """Evaluation studies: many evaluations (no training) as one Hydra multirun of the evaluate app.
 
-    python -m cppomdp_rl.evaluate -m +study=belief_planner [hydra/launcher=local_parallel]
+    python -m cppomdp_rl.cli.evaluate -m +study=belief_planner [hydra/launcher=local_parallel]
 
 An evaluation study is `conf/study/<name>.yaml` with `study.kind: evaluation`: it sets the
 evaluation keys every row shares (n_test, seed, ...) and sweeps its variant files,
@@ -20,13 +20,14 @@ from __future__ import annotations
 import json
 import os
 import sys
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
-from .study import Callback, add_provenance, differences
-
-NOT_COMPARED = ("threads", "out", "study")  # keys that change nothing a row computes
+from ..config import CONF_DIR, is_folder_name
+from ..config.keys import EVALUATION_ROW_FREE, flatten
+from .compare import differences
+from .training_study import Callback, add_provenance
 COLUMNS = (("median N_step", "n_step_p50", "{:.0f}"), ("mean", "n_step_mean", "{:.1f}"), ("p95", "n_step_p95", "{:.0f}"),
            ("success", "success_rate", "{:.1%}"), ("tx / comm slot", "transmissions_per_comm_slot", "{:.2f}"),
            ("collisions / comm slot", "collisions_per_comm_slot", "{:.3f}"))
@@ -44,8 +45,6 @@ class EvaluationStudyConfig:
 
 
 def _folder_name(value: str, key: str) -> str:
-    from .config import is_folder_name
-
     if not is_folder_name(value):
         raise ValueError(f"{key}={value!r} is invalid: must be a folder name (letters, digits, _ . = -)")
     return value
@@ -59,9 +58,7 @@ def row_path(study: EvaluationStudyConfig, task: str, drift_power: float) -> Pat
 
 def compared(ec) -> dict:
     """The flattened evaluation config a row records, less the keys that compute nothing."""
-    from .report import flatten
-
-    return {k: v for k, v in flatten(asdict(ec)).items() if not k.startswith(NOT_COMPARED)}
+    return {k: v for k, v in flatten(ec).items() if not k.startswith(EVALUATION_ROW_FREE)}
 
 
 def done(path: Path, ec) -> Optional[dict]:
@@ -89,7 +86,7 @@ def variant_order(name: str) -> list[str]:
     """The variants `conf/study/<name>.yaml` sweeps, in its order (the page's row order)."""
     from omegaconf import OmegaConf
 
-    path = Path(__file__).resolve().parent.parent / "conf" / "study" / f"{name}.yaml"
+    path = CONF_DIR / "study" / f"{name}.yaml"
     swept = OmegaConf.load(path).hydra.sweeper.params.get(f"+study/{name}", "") if path.is_file() else ""
     return [v.strip() for v in str(swept).split(",") if v.strip()]
 
@@ -111,10 +108,10 @@ def write_table(name: str, out: Path, page: Optional[Path]) -> list[dict]:
     (out / "results.json").write_text(json.dumps({**shared, "rows": table}, indent=1) + "\n")
     if page is not None:
         rel = lambda p: Path(os.path.relpath(Path(p).resolve(), page.resolve().parent)).as_posix()  # noqa: E731
-        conf = Path(__file__).resolve().parent.parent / "conf" / "study" / f"{name}.yaml"
+        conf = CONF_DIR / "study" / f"{name}.yaml"
         lines = [f"# Study `{name}`", "",
                  f"Generated from the {len(rows)} rows in [`{out.name}/rows/`]({rel(out / 'rows')}) "
-                 f"by `python -m cppomdp_rl.evaluate -m +study={name}` ([`conf/study/{name}.yaml`]({rel(conf)})); "
+                 f"by `python -m cppomdp_rl.cli.evaluate -m +study={name}` ([`conf/study/{name}.yaml`]({rel(conf)})); "
                  + ", ".join(f"{k} {v}" for k, v in shared.items()) + ".", "",
                  "| task | drift power | information | robot | " + " | ".join(c[0] for c in COLUMNS) + " |",
                  "|" + "---|" * (4 + len(COLUMNS))]
@@ -143,7 +140,7 @@ class EvaluationStudyCallback(Callback):
         write_table(s.name, out, Path(s.page) / f"{s.name}.md" if s.page else None)
         new = sorted(rows_on_disk(out) - getattr(self, "before", set()))
         if new:
-            add_provenance(out, new, "python -m cppomdp_rl.evaluate " + " ".join(sys.argv[1:]), what="rows added")
+            add_provenance(out, new, "python -m cppomdp_rl.cli.evaluate " + " ".join(sys.argv[1:]), what="rows added")
         print(f"study {s.name}: {len(new)} new row(s) in {out / 'rows'}" + (f"; page {Path(s.page) / (s.name + '.md')}" if s.page else ""))
 
 

@@ -16,12 +16,12 @@ from typing import Optional
 from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
-from .envs.config import EnvConfig, finite_in
-from .envs.fused import BACKENDS
-from .envs.sensor_decision_env import credit_error
-from .learners.dqn import DQNConfig
-from .learners.networks import PRECISIONS, ROBOT_ONLY
-from .senders import SENDERS
+from ..envs.config import EnvConfig, finite_in
+from ..envs.fused import BACKENDS
+from ..envs.sensor_decision_env import credit_error
+from ..learners.dqn import DQNConfig
+from ..learners.networks import PRECISIONS, ROBOT_ONLY
+from ..senders import SENDERS
 from .strategies import strategy_of
 
 
@@ -64,22 +64,6 @@ class BudgetConfig:
 
 
 @dataclass
-class StudyConfig:
-    """A run's place in a study (cppomdp_rl/study.py, conf/study/<name>.yaml); name None: no study."""
-    name: Optional[str] = None
-    run: str = ""  # the run's folder within the study, set by the study or its variant file
-    runs_dir: str = "experiments/runs"  # runs train in <runs_dir>/<name>/<run> (checkpoints, logs)
-    results_dir: str = "experiments/results"  # finished runs are kept in <results_dir>/<name>/<run>
-    # stopped runs packed without replay buffers (training/carry.py) wait in <stopped_dir>/<name>/<run>
-    stopped_dir: str = "experiments/stopped"
-    # a kept run keeps its greedy policies (checkpoints/policy.pt); false: results only (docs/results_policy.md)
-    keep_policies: bool = True
-    page: Optional[str] = "docs/results"  # the study's generated page, <page>/<name>.md; null: none
-    # 'module:function' called with the study's results folder after its page (reproduce: the paper's table)
-    summary: Optional[str] = None
-
-
-@dataclass
 class TrainConfig:
     experiment: str = "cjcc_muling"
     seed: int = 0
@@ -89,7 +73,6 @@ class TrainConfig:
     budget: BudgetConfig = field(default_factory=BudgetConfig)
     robot: DQNConfig = field(default_factory=DQNConfig)
     sensors: DQNConfig = field(default_factory=DQNConfig)
-    study: StudyConfig = field(default_factory=StudyConfig)
     resume: Optional[str] = None  # a run directory to continue from its last checkpoint
     progress: bool = True  # console progress bar; false (studies, background runs): a line per 5 % of a phase
     figures: bool = True
@@ -106,9 +89,11 @@ class TrainConfig:
     compile: bool = False
 
 
-def register_configs() -> None:
+def register_configs(schema: type = None) -> None:
+    """Registers `schema` (TrainConfig, or the train command's extension of it with the study a run
+    belongs to: cppomdp_rl/studies/config.py) as conf/config.yaml's `train_schema`, and the resolvers."""
     cs = ConfigStore.instance()
-    cs.store(name="train_schema", node=TrainConfig)
+    cs.store(name="train_schema", node=schema or TrainConfig)
     # ${run_id:} ends conf/config.yaml's run and sweep folders: runs started in the same second get
     # folders of their own. Cached per config, as ${now:} is: a sweep's jobs share their sweep folder.
     if not OmegaConf.has_resolver("run_id"):
@@ -172,15 +157,6 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     if s.learn_sensors:  # (the strategy binds learning sensors to a channel with something to send)
         need(cfg.sensors.network not in ROBOT_ONLY, "sensors.network", cfg.sensors.network,
              f"not one of {ROBOT_ONLY} (robot-only architectures)")
-    if cfg.study.name is not None:
-        need(is_folder_name(cfg.study.name), "study.name", cfg.study.name, "a folder name (letters, digits, _ . = -)")
-        need(is_folder_name(cfg.study.run), "study.run", cfg.study.run,
-             "a folder name (letters, digits, _ . = -), set by the study")
-        if cfg.study.summary is not None:
-            from .study import summary_function
-
-            need(summary_function(cfg.study.summary) is not None, "study.summary", cfg.study.summary,
-                 "'module:function' naming an importable function, or null")
     cfg.env.validate()
     cfg.robot.validate("robot", n_actions=4)
     cfg.sensors.validate("sensors", n_actions=cfg.env.sensor_actions)
@@ -224,16 +200,3 @@ def check_device(device: str, key: str = "device") -> None:
         count = torch.cuda.device_count() if torch.cuda.is_available() else 0
         if int(m.group(1) or 0) >= count:
             raise ValueError(f"{key}={device!r} is invalid: this machine has {count} CUDA device(s); use device=cpu")
-
-
-def flat_dict(cfg, prefix: str = "") -> dict:
-    """Flattened `section.key` → value (nested sections too: env.link.p), for TensorBoard hparams,
-    the run's identity and the multirun report."""
-    out = {}
-    for f in fields(cfg):
-        v = getattr(cfg, f.name)
-        if hasattr(v, "__dataclass_fields__"):
-            out.update(flat_dict(v, f"{prefix}{f.name}."))
-        else:
-            out[f"{prefix}{f.name}"] = v
-    return out

@@ -1,6 +1,6 @@
 """The package's layers import downward only, and no module imports itself round a circle
 (docs/architecture.md, "Layers"): every `import` of the package is read from the source, at module
-level and inside functions alike."""
+level and inside functions alike (those under `if TYPE_CHECKING:`, for annotations, never run)."""
 
 from __future__ import annotations
 
@@ -32,8 +32,13 @@ def imports(path: Path, text: str | None = None) -> list[tuple[str, int]]:
     as the module at `path`)."""
     name = module_name(path)
     package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+    tree = ast.parse(path.read_text() if text is None else text)
+    typing_only = {id(n) for block in ast.walk(tree) if isinstance(block, ast.If) and ast.unparse(block.test) == "TYPE_CHECKING"
+                   for n in ast.walk(block)}  # annotations' imports: they never run
     out = []
-    for node in ast.walk(ast.parse(path.read_text() if text is None else text)):
+    for node in ast.walk(tree):
+        if id(node) in typing_only:
+            continue
         if isinstance(node, ast.ImportFrom):
             if node.level:
                 base = package.split(".")[: len(package.split(".")) - node.level + 1]
@@ -105,7 +110,8 @@ def test_no_import_cycle():
 
 
 def test_the_checker_reads_relative_imports_and_imports_inside_functions():
-    text = "from ..studies import page\n\ndef f():\n    from .trainer import Trainer\n"
+    text = ("from typing import TYPE_CHECKING\nfrom ..studies import page\n\ndef f():\n    from .trainer import Trainer\n"
+            "if TYPE_CHECKING:\n    from ..cli import train\n")
     found = [(resolve(t), line) for t, line in imports(PACKAGE / "training" / "example.py", text)]
-    assert found == [("cppomdp_rl.studies.page", 1), ("cppomdp_rl.training.trainer", 4)]
+    assert found == [("cppomdp_rl.studies.page", 2), ("cppomdp_rl.training.trainer", 5)]
     assert layer_of("cppomdp_rl.studies.page") > layer_of("cppomdp_rl.training.example")

@@ -25,8 +25,9 @@ from torch.utils._python_dispatch import TorchDispatchMode
 from torch.utils.flop_counter import flop_registry
 from torchrl.collectors import Collector
 
-from ..config import BudgetConfig
+from ..config import STRATEGIES, BudgetConfig
 from ..envs import CPPOMDPEnv, EnvConfig, fused
+from ..envs.channels import CHANNELS
 from ..envs.sensor_decision_env import SensorDecisionEnv
 from ..learners import make_learner
 from ..learners.dqn import DQNConfig, DQNLearner
@@ -266,10 +267,10 @@ def budget_rows(budget: str, task: str, batches: int, every: int, backend: str, 
     from ..training.rounds import schedule
 
     projected = {}
-    for strategy in ("cjcc", "djcc", "cc", "rc", "oc"):
+    for strategy in STRATEGIES:
         cfg = budget_config(budget, strategy, task, precision)
         b = cfg.budget
-        sensor_type = "DJCC sensor phase" if cfg.env.channel == "distributed" else "CJCC sensor phase"
+        sensor_type = "DJCC sensor phase" if CHANNELS[cfg.env.channel].collides else "CJCC sensor phase"
         phases = schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes)
         seconds = sum(p.episodes / rate["robot phase" if p.group == "robot" else sensor_type] for p in phases)
         projected[strategy] = {"minutes": seconds / 60, "episodes": sum(p.episodes for p in phases)}

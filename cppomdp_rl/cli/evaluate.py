@@ -25,7 +25,7 @@ from typing import Optional
 import hydra
 from hydra.core.config_store import ConfigStore
 
-from ..config import MAX_SEED, check_device
+from ..config import CONF_DIR, MAX_SEED, check_device
 from ..envs import EnvConfig
 from ..planners import ROBOTS, RandomRobot
 from ..senders import make_sender
@@ -122,7 +122,7 @@ def study_row(ec: EvaluateConfig, env_cfg: EnvConfig, robot: str):
     return path, done(path, ec)
 
 
-@hydra.main(version_base="1.3", config_path="../../conf", config_name="evaluate")
+@hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="evaluate")
 def main(cfg) -> None:
     run_cli(run, cfg, "evaluation stopped by a signal; nothing written")  # out= is written last
 

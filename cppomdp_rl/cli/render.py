@@ -24,7 +24,7 @@ from typing import Optional
 import hydra
 from hydra.core.config_store import ConfigStore
 
-from ..config import MAX_SEED, check_device
+from ..config import CONF_DIR, MAX_SEED, check_device
 from ..envs import EnvConfig
 from ..planners import ROBOTS, RandomRobot
 from ..senders import make_sender
@@ -97,7 +97,7 @@ def run(rc: RenderConfig) -> list[tuple[Path, Episode]]:
     return written
 
 
-@hydra.main(version_base="1.3", config_path="../../conf", config_name="render")
+@hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="render")
 def main(cfg) -> None:
     run_cli(run, cfg, "rendering stopped by a signal")  # the files already written stay, complete
 

@@ -10,6 +10,7 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
+from ..config import CONF_DIR
 from ..studies.config import register_configs, to_dataclass
 from .common import quiet_torchrl
 
@@ -37,7 +38,7 @@ def _interrupted(message: str, run_dir: Path) -> None:
     sys.exit(130)
 
 
-@hydra.main(version_base="1.3", config_path="../../conf", config_name="config")
+@hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="config")
 def main(cfg: DictConfig) -> float:
     from ..learners.dqn import NonFiniteLoss
     from ..training.checkpoint import CheckpointError

@@ -8,12 +8,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
 
+from .channels import CHANNELS
 from .channels.link import LinkConfig
 from .checks import finite_in
 from .grid import drift_cdf
+from .scenarios import SCENARIOS
 
-TASKS = ("debris", "muling")
-CHANNELS = ("centralized", "distributed", "oracle")
 SIGMA_SCHEDULES = ("constant", "progress")
 # Rewards and penalties are float32 in the env and the DQN targets: bounded far below overflow.
 MAX_REWARD = 1e6
@@ -57,11 +57,11 @@ class EnvConfig:
 
     @property
     def n_sensors(self) -> int:
-        return {"centralized": 1, "oracle": 1, "distributed": self.G}[self.channel]
+        return CHANNELS[self.channel].sensors(self)
 
     @property
     def sensor_actions(self) -> int:
-        return {"centralized": self.C, "oracle": 1, "distributed": 2}[self.channel]
+        return CHANNELS[self.channel].actions(self)
 
     @property
     def aoi_max(self) -> int:
@@ -86,8 +86,8 @@ class EnvConfig:
             if not ok:
                 raise ValueError(f"env.{key}={getattr(self, key)!r} is invalid: must be {allowed}")
 
-        need(self.task in TASKS, "task", f"one of {TASKS}")
-        need(self.channel in CHANNELS, "channel", f"one of {CHANNELS}")
+        need(self.task in SCENARIOS, "task", f"one of {tuple(SCENARIOS)}")
+        need(self.channel in CHANNELS, "channel", f"one of {tuple(CHANNELS)}")
         need(self.sigma_schedule in SIGMA_SCHEDULES, "sigma_schedule", f"one of {SIGMA_SCHEDULES}")
         need(isinstance(self.blocks_per_side, int) and self.blocks_per_side >= 1, "blocks_per_side", "an integer >= 1")
         need(
@@ -95,12 +95,12 @@ class EnvConfig:
             "N",
             f"an integer >= {2 * self.blocks_per_side} divisible by blocks_per_side={self.blocks_per_side}",
         )
-        if self.task == "debris":
-            need(self.N >= 8, "N", "an integer >= 8 for the debris task (three disjoint two-row walls)")
+        for component in (SCENARIOS[self.task], CHANNELS[self.channel]):  # what the task and the channel need
+            wrong = component.check(self)
+            if wrong:
+                need(False, *wrong)
         need(isinstance(self.K, int) and self.K >= 1, "K", "an integer >= 1")
         need(isinstance(self.K_p, int) and 1 <= self.K_p <= self.K, "K_p", f"an integer in [1, K={self.K}]")
-        if self.channel == "distributed":
-            need(self.G == self.C, "G", f"equal to the number of blocks C={self.C} (one buoy per block)")
         need(finite_in(self.v_l, 0, 2 * self.N), "v_l", f"finite, in [0, 2N={2 * self.N}] (2N sees the whole grid)")
         need(finite_in(self.rho, 0, MAX_REWARD, open_lo=True), "rho", f"finite, in (0, {MAX_REWARD:g}]")
         need(finite_in(self.sigma, 0, MAX_REWARD), "sigma", f"finite, in [0, {MAX_REWARD:g}]")
@@ -111,5 +111,5 @@ class EnvConfig:
         need(isinstance(self.aoi_cap, int) and 0 <= self.aoi_cap <= 255, "aoi_cap", "an integer in [0, 255] (0 means K)")
         need(self.aoi_max <= 255, "K", "<= 255 unless aoi_cap is set (AoI is stored as uint8)")
         need(isinstance(self.link, LinkConfig), "link", "an env.link config (channels/link.py)")
-        self.link.validate(self.channel, self.K)
+        self.link.validate(not CHANNELS[self.channel].whole_map, self.K)
         return self

@@ -328,8 +328,8 @@ class CPPOMDPEnv(EnvBase):
         self.window_collided = self.window_collided & keep[:, None]
         self.map = self.map.index_copy(0, rows, self.scenario.true_map(self.grid.cell_id(self.pos))[rows])
         obs = self._next_obs(reset_rows=rows)
-        oracle = self.cfg.channel == "oracle"
-        self._sense_and_receive(obs, None if oracle else self.pos.new_empty(B, 0), rows=rows)
+        whole_map = self.channel.whole_map
+        self._sense_and_receive(obs, None if whole_map else self.pos.new_empty(B, 0), rows=rows)
         self.obs = obs
 
     def _reset_fused(self, mask: torch.Tensor):

@@ -26,6 +26,7 @@ from tensordict.nn import TensorDictModuleBase
 from torchrl.data import Composite, Unbounded
 from torchrl.envs import EnvBase
 
+from .channels import CHANNELS
 from .cppomdp_env import CPPOMDPEnv
 
 PASSED = ("episode", "slot")  # keys copied through from the slot-level env
@@ -38,7 +39,7 @@ def credit_error(credit: str, cfg) -> str | None:
     """Why the sensor credit `credit` cannot run on the env config `cfg`; None when it can."""
     if credit not in CREDITS:
         return f"sensors.credit={credit!r} is invalid: choose one of {CREDITS}"
-    if credit == "difference" and (cfg.channel != "distributed" or cfg.link.active):
+    if credit == "difference" and (not CHANNELS[cfg.channel].collides or cfg.link.active):
         return ("sensors.credit='difference' needs buoys that can stay silent over the ideal link: "
                 f"env.channel='distributed' and env.link.model='ideal' (got {cfg.channel!r}, {cfg.link.model!r})")
     return None

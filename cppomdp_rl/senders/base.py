@@ -12,6 +12,7 @@ import torch
 from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModuleBase
 
+from ..envs.channels import CHANNELS
 from ..envs.config import EnvConfig
 from ..envs.grid import Grid
 
@@ -49,7 +50,7 @@ class BlockChooser(Sender):
 
     def __init__(self, cfg: EnvConfig, seed: int = 0):
         super().__init__(cfg, seed)
-        if cfg.channel == "oracle":
+        if CHANNELS[cfg.channel].whole_map:
             raise ValueError(f"strategy sender needs a bandwidth-limited channel, got env.channel={cfg.channel!r}")
         self._grid = None
 
@@ -64,7 +65,7 @@ class BlockChooser(Sender):
 
     def act(self, obs, slot):
         block = self.choose(obs[:, 0, :4], slot.reshape(-1))
-        if self.cfg.channel == "centralized":
+        if CHANNELS[self.cfg.channel].action_is_block:
             return block[:, None]
         return torch.nn.functional.one_hot(block, self.cfg.G)  # the chosen buoy alone transmits
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import torch
 
+from ..envs.channels import CHANNELS
 from .base import Sender
 
 
@@ -12,7 +13,7 @@ class Aloha(Sender):
 
     def __init__(self, cfg, seed: int = 0, p: float | None = None):
         super().__init__(cfg, seed)
-        if cfg.channel != "distributed":
+        if not CHANNELS[cfg.channel].collides:  # each buoy decides alone whether to transmit
             raise ValueError(f"aloha needs env.channel='distributed', got {cfg.channel!r}")
         self.p = 1.0 / cfg.G if p is None else float(p)
         if not 0.0 <= self.p <= 1.0:

@@ -20,11 +20,12 @@ from pathlib import Path
 import numpy as np
 
 from ..envs.channels.link import LinkConfig
+from ..envs.scenarios import SCENARIOS
 from .page import most_sent
 from ..training.evaluation import PERCENTILES
 
 STRATEGIES = ("cjcc", "cc", "rc")
-TASKS = ("debris", "muling")
+TASKS = tuple(SCENARIOS)
 COLOURS = {"cjcc": "tab:blue", "cc": "tab:orange", "rc": "tab:green"}
 
 

@@ -19,8 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
-STRATEGIES = ("oc", "cjcc", "djcc", "cc", "rc")
-TASKS = ("debris", "muling")
+from ..envs.scenarios import SCENARIOS
+
+STRATEGIES = ("oc", "cjcc", "djcc", "cc", "rc")  # the paper's order (Table II, Fig. 6), as PAPER_MEDIAN names them
+TASKS = tuple(SCENARIOS)
 PAPER_MEDIAN = {  # Fig. 6 as the paper's text reports it
     ("muling", "oc"): "22", ("muling", "cjcc"): "26", ("muling", "djcc"): "30", ("muling", "cc"): "32",
     ("muling", "rc"): "39", ("debris", "oc"): "< 30", ("debris", "cc"): "57", ("debris", "rc"): "100 (fails > 50%)",

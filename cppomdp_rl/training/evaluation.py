@@ -103,7 +103,7 @@ def evaluate(
     played = torch.zeros(num_envs, dtype=torch.long, device=env.device)
     link = ("deliveries", "lost", "delayed") if env.link is not None else ()  # the link's counters
     rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions", *link)}
-    repeats = RepeatCounter(num_envs, env.device) if env_cfg.channel == "centralized" else None
+    repeats = RepeatCounter(num_envs, env.device) if env.channel.action_is_block else None
     td = env.reset()
     with set_exploration_type(ExplorationType.DETERMINISTIC):
         while bool((played < quota).any()):

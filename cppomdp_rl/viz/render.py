@@ -30,6 +30,7 @@ import numpy as np
 import torch
 
 from ..envs import CPPOMDPEnv, EnvConfig
+from ..envs.channels import CHANNELS
 from ..envs.grid import FREE, OBSTACLE, TARGET, UNKNOWN
 
 FORMATS = (".gif", ".mp4")
@@ -118,8 +119,7 @@ def record(env_cfg: EnvConfig, robot, sender, episodes: int, seed: int, device: 
                 if k % cfg.K_p == 0:  # what the channel makes of the sensors' actions (a pure function)
                     actions = td.get(("sensors", "action"))
                     d = env.channel.deliver(actions, torch.ones(1, dtype=torch.bool, device=env.device))
-                    talking = (tuple((actions[0] == 1).nonzero().flatten().tolist()) if cfg.channel == "distributed"
-                               else (0,) if cfg.channel == "centralized" else ())
+                    talking = tuple(env.channel.transmitting(actions)[0].nonzero().flatten().tolist())
                     sent = {"sent_at": k, "block": int(d.block[0]), "transmitters": talking,
                             "collided": tuple(d.collided[0].nonzero().flatten().tolist())}
                 td = env.step(td).get("next")
@@ -228,10 +228,10 @@ class Renderer:
         self.background = fig.canvas.copy_from_bbox(fig.bbox)
 
     def _sensor(self, g: int) -> str:
-        return "the sensor" if self.cfg.channel == "centralized" else f"buoy {g}"
+        return CHANNELS[self.cfg.channel].sensor_label(g)
 
     def caption(self, s: Slot) -> str:
-        if self.cfg.channel == "oracle":
+        if CHANNELS[self.cfg.channel].whole_map:
             return "oracle channel: the whole map every slot"
         if s.sent_at is None:
             return "no communication slot yet"

@@ -1,7 +1,10 @@
 """A channel decides, from the sensors' actions at a communication slot, which cells reach the robot.
 
-A channel also defines what each sensor sees (its view of the true map), how many sensors there
-are and how many actions each has. New channels subclass `Channel` and register in `CHANNELS`.
+A channel also owns its facts: how many sensors there are and how many actions each has, what
+each sensor sees (its view of the true map), whether transmissions collide, whether a link can lie
+under it, what a sensor is called. Everything outside the simulator asks the channel class
+(`CHANNELS[name]`), never its name. A new channel is one file here, registered in `CHANNELS`, and
+one conf/strategy file that names it.
 """
 
 from __future__ import annotations
@@ -12,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import torch
 
-if TYPE_CHECKING:  # envs/config.py imports channels/link.py: no import cycle at run time
+if TYPE_CHECKING:  # envs/config.py validates against the registry of channels: no import at run time
     from ..config import EnvConfig
     from ..grid import Grid
 
@@ -27,6 +30,33 @@ class Delivery:
 
 class Channel(abc.ABC):
     name: str = ""
+    collides: bool = False  # two transmissions at once deliver nothing (each buoy decides alone)
+    whole_map: bool = False  # the whole true map every slot: no bandwidth to schedule and no link under it
+    action_is_block: bool = False  # one sensor whose action is the block it sends (the senders' format)
+
+    @classmethod
+    @abc.abstractmethod
+    def sensors(cls, cfg: EnvConfig) -> int:
+        """G: how many sensors act on this channel."""
+
+    @classmethod
+    @abc.abstractmethod
+    def actions(cls, cfg: EnvConfig) -> int:
+        """How many actions each sensor has."""
+
+    @classmethod
+    def check(cls, cfg: EnvConfig) -> tuple[str, str] | None:
+        """What is wrong with `cfg` for this channel, as (env key, what it must be); None: nothing."""
+        return None
+
+    @classmethod
+    def sensor_label(cls, g: int) -> str:
+        """What sensor g is called (the rendered episodes' captions)."""
+        return f"sensor {g}"
+
+    def transmitting(self, actions: torch.Tensor) -> torch.Tensor:
+        """[B, G] bool: the sensors whose `actions` [B, G] transmit at a communication slot."""
+        return torch.zeros_like(actions, dtype=torch.bool)
 
     def __init__(self, cfg: EnvConfig, grid: Grid, batch: int):
         self.cfg, self.grid, self.B = cfg, grid, batch

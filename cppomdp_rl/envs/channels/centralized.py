@@ -9,6 +9,22 @@ from .base import Channel, Delivery
 
 class Centralized(Channel):
     name = "centralized"
+    action_is_block = True
+
+    @classmethod
+    def sensors(cls, cfg):
+        return 1
+
+    @classmethod
+    def actions(cls, cfg):
+        return cfg.C
+
+    @classmethod
+    def sensor_label(cls, g):
+        return "the sensor"
+
+    def transmitting(self, actions):
+        return torch.ones_like(actions, dtype=torch.bool)  # the one sensor sends a block every communication slot
 
     def deliver(self, actions, comm):
         block = actions[:, 0]

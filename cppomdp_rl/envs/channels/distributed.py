@@ -12,6 +12,26 @@ from .base import Channel, Delivery
 
 class Distributed(Channel):
     name = "distributed"
+    collides = True
+
+    @classmethod
+    def sensors(cls, cfg):
+        return cfg.G
+
+    @classmethod
+    def actions(cls, cfg):
+        return 2  # silent or transmit
+
+    @classmethod
+    def check(cls, cfg):
+        return None if cfg.G == cfg.C else ("G", f"equal to the number of blocks C={cfg.C} (one buoy per block)")
+
+    @classmethod
+    def sensor_label(cls, g):
+        return f"buoy {g}"
+
+    def transmitting(self, actions):
+        return actions == 1
 
     def deliver(self, actions, comm):
         talking = (actions == 1) & comm[:, None]  # [B, G]

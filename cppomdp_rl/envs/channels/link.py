@@ -55,7 +55,8 @@ class LinkConfig:
             return (1 - self.stationary_bad) * self.loss_good + self.stationary_bad * self.loss_bad
         return 0.0
 
-    def validate(self, channel: str, K: int) -> None:
+    def validate(self, has_link: bool, K: int) -> None:
+        """`has_link`: whether the channel above can carry a link (the oracle channel has none)."""
         from ..checks import finite_in
 
         def need(ok: bool, key: str, allowed: str) -> None:
@@ -69,7 +70,7 @@ class LinkConfig:
             need(self.p_gb + self.p_bg > 0, "p_bg", "> 0 when p_gb = 0 (the chain needs a way between its states)")
         need(isinstance(self.delay, int) and not isinstance(self.delay, bool) and 0 <= self.delay <= K, "delay",
              f"an integer in [0, K={K}]")
-        if channel == "oracle":
+        if not has_link:
             need(not self.active, "model", "'ideal' with delay 0 on the oracle channel (it has no link)")
 
 

@@ -9,6 +9,15 @@ from .base import Channel, Delivery
 
 class Oracle(Channel):
     name = "oracle"
+    whole_map = True
+
+    @classmethod
+    def sensors(cls, cfg):
+        return 1
+
+    @classmethod
+    def actions(cls, cfg):
+        return 1  # nothing to choose
 
     def deliver(self, actions, comm):
         collided, block = self._none(comm)

@@ -8,11 +8,14 @@ is specific to the task: walls or targets, how they drift, and when the robot ma
 from __future__ import annotations
 
 import abc
+from typing import TYPE_CHECKING
 
 import torch
 
-from ..config import EnvConfig
 from ..grid import DriftSampler, Grid
+
+if TYPE_CHECKING:  # envs/config.py validates against the registry of scenarios: no import at run time
+    from ..config import EnvConfig
 
 
 class Scenario(abc.ABC):
@@ -24,6 +27,11 @@ class Scenario(abc.ABC):
         self.cfg, self.grid, self.B = cfg, grid, batch
         self.device = grid.device
         self.drifter = DriftSampler(cfg.N, cfg.drift_power, grid.device)
+
+    @classmethod
+    def check(cls, cfg: EnvConfig) -> tuple[str, str] | None:
+        """What is wrong with `cfg` for this task, as (env key, what it must be); None: nothing."""
+        return None
 
     @abc.abstractmethod
     def reset(self, rows: torch.Tensor, robot: torch.Tensor, generator: torch.Generator) -> None:

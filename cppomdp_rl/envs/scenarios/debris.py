@@ -12,6 +12,10 @@ class Debris(Scenario):
     name = "debris"
     STATE = ("openings", "walls")
 
+    @classmethod
+    def check(cls, cfg):
+        return None if cfg.N >= 8 else ("N", "an integer >= 8 for the debris task (three disjoint two-row walls)")
+
     def __init__(self, cfg, grid, batch):
         super().__init__(cfg, grid, batch)
         N = cfg.N

@@ -6,6 +6,7 @@ defaults:
   - learner@sensors: dqn
   - scenario: muling
   - link: ideal           # env.link: ideal (the paper), erasure or gilbert_elliott; env.link.delay
+  - reward: retreat_penalty  # env's reward options: retreat_penalty (a departure, docs/fidelity.md) or paper
   - strategy: cjcc        # after the learners: a strategy may tune them (djcc does)
   - budget: fast          # last: a budget picks the learner presets it needs (conf/learner/tuned/)
   - override hydra/job_logging: stdout
@@ -14,6 +15,10 @@ defaults:
 # Defaults are written once, in the schema (cppomdp_rl/config/schema.py: seed 0, device cpu, env_backend
 # auto, ...); this file only composes the groups and ties the run's name and channel to them.
 experiment: ${strategy.name}_${env.task}
+strategy:  # a strategy is written once, in cppomdp_rl/config/strategies.py; conf/strategy/ names it
+  channel: ${strategy_fact:${strategy.name},channel}
+  learn_sensors: ${strategy_fact:${strategy.name},learn_sensors}
+  sender: ${strategy_fact:${strategy.name},sender}
 env:
   channel: ${strategy.channel}
 

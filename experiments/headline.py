@@ -24,12 +24,11 @@ from pathlib import Path
 
 import numpy as np
 from cppomdp_rl.studies.reproduction import PAPER_MEDIAN  # Fig. 6 as the paper's text reports it
+from cppomdp_rl.studies.reproduction import STRATEGIES, TASKS  # the paper's order, the registries' names
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 RESULTS = HERE / "results"
-TASKS = ("debris", "muling")
-STRATEGIES = ("oc", "cjcc", "djcc", "cc", "rc")
 # The belief planner's row with each strategy's information (belief_planner/results.json, drift 2).
 # CJCC: beside the learned laptop-budget senders; DJCC: its round-1 sender (ALOHA).
 BELIEF_INFO = {"oc": "OC", "cc": "CC", "rc": "RC", "djcc": "DJCC round 1 (ALOHA)", "cjcc": "CJCC sender"}

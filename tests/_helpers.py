@@ -13,10 +13,12 @@ from tensordict import TensorDict
 from torchrl.envs.utils import step_mdp
 
 from cppomdp_rl import CPPOMDPEnv
+from cppomdp_rl.envs.channels import CHANNELS as _CHANNELS
 from cppomdp_rl.envs.grid import FREE, MOVES, OBSTACLE, TARGET, UNKNOWN
+from cppomdp_rl.envs.scenarios import SCENARIOS
 
-TASKS = ("debris", "muling")
-CHANNELS = ("centralized", "distributed", "oracle")
+TASKS = tuple(SCENARIOS)  # the registries' names, in their order
+CHANNELS = tuple(_CHANNELS)
 
 STATE_ATTRS = ("pos", "vessel", "k", "map", "belief", "aoi", "terminated", "truncated",
                "window_collided", "ep_return", "ep_tx", "ep_coll", "ep_deliv")

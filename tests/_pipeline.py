@@ -8,13 +8,16 @@ import subprocess
 import sys
 from pathlib import Path
 
+from cppomdp_rl.config import STRATEGIES as _STRATEGIES
+from cppomdp_rl.envs.scenarios import SCENARIOS as _SCENARIOS
+
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
 PYTHON = sys.executable  # the virtualenv's interpreter that runs pytest
-STRATEGIES = ("cjcc", "djcc", "cc", "rc", "oc")
-SCENARIOS = ("debris", "muling")
+STRATEGIES = tuple(_STRATEGIES)  # the registries' names, in their order
+SCENARIOS = tuple(_SCENARIOS)
 EXPERIMENTS = tuple(f"{s}_{t}" for s in STRATEGIES for t in SCENARIOS)
-JCC = ("cjcc", "djcc")
+JCC = tuple(s for s in STRATEGIES if _STRATEGIES[s].learn_sensors)
 SMOKE = ("budget=smoke", "progress=false")
 
 EVAL_KEYS = ("n_step_mean", "n_step_p5", "n_step_p25", "n_step_p50", "n_step_p75", "n_step_p95", "success_rate",

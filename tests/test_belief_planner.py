@@ -6,7 +6,7 @@ import pytest
 import torch
 from torchrl.envs.utils import step_mdp
 
-from _helpers import make_env
+from _helpers import TASKS, make_env
 from cppomdp_rl import EnvConfig
 from cppomdp_rl.cli.evaluate import EvaluateConfig, run
 from cppomdp_rl.planners import BeliefPlanner
@@ -50,7 +50,7 @@ def test_goes_to_a_believed_target_then_home():
     assert act[1] in (1, 2)  # -x or +y both shorten the way to the vessel
 
 
-@pytest.mark.parametrize("task", ["debris", "muling"])
+@pytest.mark.parametrize("task", TASKS)
 def test_matches_the_oracle_planner_when_the_map_is_delivered_every_slot(task):
     cfg = EnvConfig(task=task, channel="oracle").validate()
     sender = make_sender("silent", cfg)
@@ -60,7 +60,7 @@ def test_matches_the_oracle_planner_when_the_map_is_delivered_every_slot(task):
     assert belief["n_step_p50"] <= oracle["n_step_p50"] + 2
 
 
-@pytest.mark.parametrize("task", ["debris", "muling"])
+@pytest.mark.parametrize("task", TASKS)
 def test_partial_information_costs_steps_but_it_still_finishes(task):
     cfg = EnvConfig(task=task, channel="centralized").validate()
     cc = evaluate(cfg, "belief", make_sender("closest", cfg), 400, 200, seed=3)

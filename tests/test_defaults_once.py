@@ -27,7 +27,7 @@ def test_the_primary_config_sets_only_interpolations():
 
 
 def test_budgets_set_no_learner_keys_and_presets_repeat_no_default():
-    """A budget holds the experiment's budget (and the reward choice it needs); the learner settings
+    """A budget holds the experiment's budget; the learner settings
     it needs are presets in conf/learner/tuned/, chosen in its defaults list, each value a change from
     DQNConfig's default (a preset that repeated a default would hide a later change of it)."""
     from dataclasses import fields
@@ -41,7 +41,8 @@ def test_budgets_set_no_learner_keys_and_presets_repeat_no_default():
         cfg = OmegaConf.load(path)
         assert not {"robot", "sensors"} & set(cfg), f"{path.name} sets learner keys: move them to conf/learner/tuned/"
         # (and how it computes: compile, precision, which change no learner setting)
-        assert set(cfg) - {"defaults"} <= {"budget", "env", "compile", "precision"}, f"{path.name} sets {sorted(set(cfg))}"
+        # (no env key: the reward is conf/reward/'s choice, the same whatever the budget)
+        assert set(cfg) - {"defaults"} <= {"budget", "compile", "precision"}, f"{path.name} sets {sorted(set(cfg))}"
         chosen = {str(k): v for entry in cfg.defaults if not isinstance(entry, str) for k, v in entry.items()}
         extends = [e for e in cfg.defaults if isinstance(e, str) and e != "_self_"]
         if extends:  # another budget's file, learner presets included (paper_fast: paper on the fast path)
@@ -55,3 +56,13 @@ def test_budgets_set_no_learner_keys_and_presets_repeat_no_default():
         for key, value in cfg.items():
             assert key in default, f"learner/tuned/{name}.yaml: {key} is not a DQNConfig key"
             assert value != default[key], f"learner/tuned/{name}.yaml repeats DQNConfig's default {key}={value!r}"
+
+
+def test_the_reward_is_its_own_choice_whatever_the_budget():
+    from _pipeline import compose_cfg
+
+    budgets = sorted(p.stem for p in (CONF / "budget").glob("*.yaml"))
+    shaped = {b: compose_cfg("+experiment=cc_muling", f"budget={b}").env.retreat_penalty for b in budgets}
+    assert shaped == {b: True for b in budgets}  # the default, conf/reward/retreat_penalty.yaml
+    paper = {b: compose_cfg("+experiment=cc_muling", f"budget={b}", "reward=paper").env.retreat_penalty for b in budgets}
+    assert paper == {b: False for b in budgets}

@@ -6,7 +6,7 @@ import pytest
 import torch
 from torchrl.envs.utils import step_mdp
 
-from _helpers import TASK_CHANNELS, UNKNOWN, make_env, rand_actions, snapshot
+from _helpers import TASKS, TASK_CHANNELS, UNKNOWN, make_env, rand_actions, snapshot
 from cppomdp_rl import CPPOMDPEnv, EnvConfig
 
 
@@ -106,7 +106,7 @@ def test_set_seed_reproduces():
     assert (td1["robot", "observation"] == td2["robot", "observation"]).all()
 
 
-@pytest.mark.parametrize("task", ["debris", "muling"])
+@pytest.mark.parametrize("task", TASKS)
 def test_different_seeds_differ(task):
     s = []
     for seed in range(3):

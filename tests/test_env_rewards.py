@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 import torch
 
-from _helpers import FREE, OBSTACLE, do_step, make_env, set_debris, set_muling
+from _helpers import TASKS, FREE, OBSTACLE, do_step, make_env, set_debris, set_muling
 
 pytestmark = pytest.mark.usefixtures("step_backend")  # each test on the fused and on the tensor step
 
@@ -265,7 +265,7 @@ def test_sigma_progress_schedule():
     assert reward(out) == pytest.approx(SIGMA * 1.5)  # one of two targets visited
 
 
-@pytest.mark.parametrize("task", ["debris", "muling"])
+@pytest.mark.parametrize("task", TASKS)
 def test_retreat_penalty_makes_back_and_forth_worthless(task):
     """SPEC's σ pays a step toward the goal and the step back nothing: oscillating earns σ/2 per
     slot. retreat_penalty (off by default) charges −σ for the way back, so the pair nets 0."""

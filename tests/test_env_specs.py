@@ -6,7 +6,7 @@ import pytest
 import torch
 from torchrl.envs.utils import check_env_specs
 
-from _helpers import TASK_CHANNELS, UNKNOWN, block_cells_ref, do_step, make_env
+from _helpers import TASKS, TASK_CHANNELS, UNKNOWN, block_cells_ref, do_step, make_env
 
 B, T = 3, 12
 
@@ -121,7 +121,7 @@ def test_torchrl_checks_pass_and_change_nothing(task, channel):
         assert torch.equal(rollouts[0].get(key), rollouts[1].get(key)), key
 
 
-@pytest.mark.parametrize("task", ["debris", "muling"])
+@pytest.mark.parametrize("task", TASKS)
 @pytest.mark.parametrize("K", [7, 10])
 def test_truncates_at_K(task, K):
     # The robot starts on row 0 and the vessel is on row N-1 = 11: with K < 11 no episode can end

@@ -35,12 +35,11 @@ def test_sigint_during_a_runs_evaluation_exits_130_without_a_traceback(tmp_path)
 @pytest.mark.e2e
 def test_sigint_during_the_evaluate_cli_exits_130_without_a_traceback(tmp_path, monkeypatch, capsys):
     from cppomdp_rl.cli import evaluate as evaluate_cli
-    from cppomdp_rl.training import evaluation
 
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt  # what Ctrl-C raises mid-evaluation
 
-    monkeypatch.setattr(evaluation, "evaluate", interrupted)
+    monkeypatch.setattr(evaluate_cli, "evaluate", interrupted)
     cfg = OmegaConf.structured(evaluate_cli.EvaluateConfig(robot="random", n_test=4, out=str(tmp_path / "eval.json")))
     with pytest.raises((SystemExit, KeyboardInterrupt)) as e:
         evaluate_cli.main(cfg)  # hydra.main passes a given config straight to the function

@@ -12,6 +12,8 @@ import pytest
 import torch
 from _pipeline import EVAL_KEYS, EXPERIMENTS, JCC, RUN_OUTPUTS, assert_same_weights, cli, policy_weights, smoke_cfg
 
+from cppomdp_rl.config import TrainConfig
+from cppomdp_rl.studies.config import StudyRunConfig
 from cppomdp_rl.training.run import load_run_config
 
 pytestmark = pytest.mark.e2e
@@ -30,7 +32,9 @@ def check_run(run_dir, experiment: str) -> dict:
     for fig in ("n_step_boxplot", "heatmaps", "training_curve"):
         assert (run_dir / "figures" / f"{fig}.png").read_bytes()[:8] == PNG, fig
     assert list((run_dir / "tensorboard").rglob("events.out.tfevents.*")), "no TensorBoard event file"
-    assert load_run_config(run_dir) == cfg, "config.yaml does not reload to the config that ran"
+    assert load_run_config(run_dir, schema=StudyRunConfig) == cfg, "config.yaml does not reload to the config that ran"
+    own = load_run_config(run_dir)  # read as a run's own config: the study section left out
+    assert type(own) is TrainConfig and not hasattr(own, "study") and own.seed == cfg.seed
 
     r = json.loads((run_dir / "results.json").read_text())
     assert (r["experiment"], r["scenario"], r["strategy"], r["seed"]) == (experiment, scenario, strategy, 0)

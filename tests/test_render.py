@@ -8,6 +8,7 @@ import glob
 import imageio.v3 as iio
 import numpy as np
 import pytest
+from _helpers import TASKS
 from _pipeline import cli
 from tensordict.nn import TensorDictSequential
 
@@ -60,7 +61,7 @@ def test_mp4_and_skip(tmp_path):
     assert len(iio.imread(path, index=None, plugin="FFMPEG")) == ep.n_step + 1
 
 
-@pytest.mark.parametrize("task", ["debris", "muling"])
+@pytest.mark.parametrize("task", TASKS)
 def test_known_cells_have_their_colours_in_the_true_map(tmp_path, task):
     cfg = EnvConfig(task=task)
     (_, frames), = render(tmp_path, cfg, "oracle", "closest", seed=3)

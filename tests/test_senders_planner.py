@@ -8,7 +8,7 @@ from tensordict import TensorDict
 from tensordict.nn import TensorDictSequential
 from torchrl.envs.utils import step_mdp
 
-from _helpers import block_of, make_env
+from _helpers import TASKS, block_of, make_env
 from cppomdp_rl import EnvConfig
 from cppomdp_rl.planners import OraclePlanner, RandomRobot, distance_fields
 from cppomdp_rl.senders import SENDERS, make_sender
@@ -210,7 +210,7 @@ def run_episodes(env, robot, sender):
     return env.k.clone(), env.terminated.clone()
 
 
-@pytest.mark.parametrize("task", ["debris", "muling"])
+@pytest.mark.parametrize("task", TASKS)
 def test_oracle_planner_beats_random_robot(task):
     B = 24
     env = make_env(task, "centralized", B=B, seed=6)

@@ -2,7 +2,8 @@
 before anything is written, and the run's name derives from it."""
 
 import pytest
-from _pipeline import EXPERIMENTS, cli, compose_cfg, files_in
+from _pipeline import CONF, EXPERIMENTS, cli, compose_cfg, files_in
+from omegaconf import OmegaConf
 
 from cppomdp_rl.config.strategies import STRATEGIES, strategy_of
 
@@ -17,7 +18,7 @@ def test_every_experiment_is_its_strategy(experiment):
 
 @pytest.mark.parametrize("overrides,keys", [
     (("+experiment=cjcc_muling", "env.channel=distributed"), ("env.channel", "strategy.name='cjcc'")),
-    (("+experiment=oc_muling", "strategy.name=djcc"), ("strategy.channel='oracle'", "strategy.name='djcc'")),
+    (("+experiment=oc_muling", "strategy.channel=centralized"), ("strategy.channel='centralized'", "strategy.name='oc'")),
     (("+experiment=cc_debris", "strategy.sender=random"), ("strategy.sender='random'", "strategy.name='cc'")),
     (("+experiment=rc_debris", "strategy.learn_sensors=true"), ("strategy.learn_sensors", "strategy.name='rc'")),
 ])
@@ -26,6 +27,17 @@ def test_a_contradicting_override_names_both_keys(overrides, keys):
         compose_cfg(*overrides, "budget=smoke")
     for k in keys:
         assert k in str(err.value), str(err.value)
+
+
+def test_a_strategy_is_written_once_and_its_name_carries_its_facts():
+    # conf/strategy/ names a strategy; its channel, learning groups and default sender come from
+    # config/strategies.py, so renaming it on the command line carries all of them along.
+    for name in STRATEGIES:
+        file = OmegaConf.to_container(OmegaConf.load(CONF / "strategy" / f"{name}.yaml"))
+        assert file.get("strategy", file) == {"name": name}  # (djcc's, a global-package file, also tunes its learner)
+    cfg = compose_cfg("+experiment=oc_muling", "strategy.name=djcc", "budget=smoke")
+    assert (cfg.experiment, cfg.env.channel, cfg.strategy.learn_sensors, cfg.strategy.sender) == (
+        "djcc_muling", "distributed", True, "aloha")
 
 
 def test_a_config_built_in_code_with_another_name_is_refused():

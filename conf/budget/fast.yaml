@@ -1,6 +1,6 @@
 # @package _global_
-# The default (`make run`): one experiment in minutes on a 2-core CPU. Same learner and reward
-# choices as budget=laptop (see there and docs/fidelity.md), two rounds, 2 000 test episodes.
+# The default (`make run`): one experiment in minutes on a 2-core CPU. Same learner choices as
+# budget=laptop (see there and docs/fidelity.md), two rounds, 2 000 test episodes.
 defaults:
   - /learner/tuned@robot: short_robot     # the learner settings this budget needs (conf/learner/tuned/)
   - /learner/tuned@sensors: fast_sensors
@@ -15,5 +15,3 @@ budget:
   frames_per_env: 8
   checkpoint_every: 500
   eval_envs: 500
-env:
-  retreat_penalty: true

@@ -2,7 +2,7 @@
 # `make reproduce`: the ten settings in about an hour on a 2-core CPU, on Table II's training path:
 # budget=paper's collector shape (256 grids x 16 slots per batch) at replay ratio 4
 # (conf/learner/tuned/hour.yaml), one round (robot with the predetermined sender, sensors, the final
-# robot phase) of 3 500 / 1 750 episodes, N_test = 10 000, the retreat penalty as in budget=laptop.
+# robot phase) of 3 500 / 1 750 episodes, N_test = 10 000.
 # At 2 500 / 1 250 episodes the study's 18 runs took 39 min on two cores; at 3 500 / 1 750, 48 min
 # (docs/findings.md, "How close does `make reproduce` come to the paper?").
 defaults:
@@ -20,5 +20,3 @@ budget:
   frames_per_env: 16
   checkpoint_every: 1000
   eval_envs: 1000
-env:
-  retreat_penalty: true

@@ -1,8 +1,6 @@
 # @package _global_
 # +study=reproduce: all ten settings on a 2-core CPU, the laptop shape (docs/findings.md). One round
-# (robot with the predetermined sender, then sensors, then the final robot phase), N_test = 10 000,
-# with env.retreat_penalty (measured on OC muling at 1 500 episodes, docs/findings.md): without it
-# the robot learns to step toward a goal and back.
+# (robot with the predetermined sender, then sensors, then the final robot phase), N_test = 10 000.
 defaults:
   - /learner/tuned@robot: short_robot     # the learner settings this budget needs (conf/learner/tuned/)
   - /learner/tuned@sensors: laptop_sensors
@@ -18,5 +16,3 @@ budget:
   frames_per_env: 8
   checkpoint_every: 500
   eval_envs: 1000
-env:
-  retreat_penalty: true

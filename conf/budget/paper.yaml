@@ -2,7 +2,7 @@
 # Table II: N_train^l = 100 000, N_train^g = 500 000, N_round = 2, N_test = 10 000: episode counts
 # and rounds exactly, 256 grids × 16 slots per collector batch (4 096 robot slots; the fused
 # step's sweet spot). The learner settings are this project's (conf/learner/tuned/paper_*.yaml;
-# docs/fidelity.md), and the retreat penalty as in budget=laptop.
+# docs/fidelity.md).
 defaults:
   - /learner/tuned@robot: paper_robot     # the learner settings this budget needs (conf/learner/tuned/)
   - /learner/tuned@sensors: paper_sensors
@@ -17,5 +17,3 @@ budget:
   frames_per_env: 16
   checkpoint_every: 10000
   eval_envs: 1000
-env:
-  retreat_penalty: true

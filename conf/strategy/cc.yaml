@@ -1,5 +1,2 @@
 # CC benchmark (networked control): the block closest to the robot; only the robot learns.
 name: cc
-channel: centralized
-learn_sensors: false
-sender: closest

@@ -4,9 +4,5 @@
 # Nine buoy networks cost ~9x the robot's per gradient step: fewer steps per batch.
 strategy:
   name: djcc
-  channel: distributed
-  learn_sensors: true
-  sender: aloha
-  aloha_p: null
 sensors:
   updates_per_batch: 2

@@ -22,16 +22,21 @@ from ..envs.sensor_decision_env import credit_error
 from ..learners.dqn import DQNConfig
 from ..learners.networks import PRECISIONS, ROBOT_ONLY
 from ..senders import SENDERS
-from .strategies import strategy_of
+from .strategies import STRATEGIES, strategy_fact, strategy_of
 
+
+
+DEFAULT_STRATEGY = STRATEGIES["cjcc"]
 
 
 @dataclass
 class StrategyConfig:
-    name: str = "cjcc"
-    channel: str = "centralized"
-    learn_sensors: bool = True  # JCC: sensors are DQN agents; NC benchmarks: a fixed sender
-    sender: str = "closest"  # the predetermined sender (round 1 of JCC, or the NC benchmark's)
+    """The strategy's keys; their values are the strategy's own (config/strategies.py: conf/config.yaml
+    reads them from there with ${strategy_fact:...}), recorded so that a run's config says them."""
+    name: str = DEFAULT_STRATEGY.name
+    channel: str = DEFAULT_STRATEGY.channel
+    learn_sensors: bool = DEFAULT_STRATEGY.learn_sensors  # JCC: sensors are DQN agents; NC benchmarks: a fixed sender
+    sender: str = DEFAULT_STRATEGY.senders[0]  # the predetermined sender (round 1 of JCC, or the NC benchmark's)
     aloha_p: Optional[float] = None  # ALOHA transmit probability; None means 1/G
 
 
@@ -100,6 +105,10 @@ def register_configs(schema: type = None) -> None:
         OmegaConf.register_new_resolver("run_id", lambda: secrets.token_hex(3), use_cache=True)
     # ${seed0_else:${seed},A,B}: A for seed 0, B for the others (the reproduction's OC runs measure
     # the table's oracle-planner row at seed 0 only, conf/study/reproduce/oc_*.yaml).
+    # ${strategy_fact:${strategy.name},channel}: a strategy's channel, learning groups or default sender,
+    # written once, in config/strategies.py (conf/config.yaml).
+    if not OmegaConf.has_resolver("strategy_fact"):
+        OmegaConf.register_new_resolver("strategy_fact", strategy_fact)
     if not OmegaConf.has_resolver("seed0_else"):
         OmegaConf.register_new_resolver("seed0_else", lambda seed, first, rest: first if int(seed) == 0 else rest)
 
@@ -150,8 +159,9 @@ def validate(cfg: TrainConfig) -> TrainConfig:
             raise ValueError(f"{key}={value!r} is invalid: must be {allowed}")
 
     s, b = cfg.strategy, cfg.budget
+    strategy = strategy_of(cfg)  # first: an unknown strategy.name is named before what it would have set
     need(s.sender in SENDERS, "strategy.sender", s.sender, f"one of {sorted(SENDERS)}")
-    strategy_of(cfg).check(cfg)  # channel, learning groups, sender and run name bound to strategy.name
+    strategy.check(cfg)  # channel, learning groups, sender and run name bound to strategy.name
     if s.aloha_p is not None:
         need(finite_in(s.aloha_p, 0, 1), "strategy.aloha_p", s.aloha_p, "in [0, 1] or null")
     if s.learn_sensors:  # (the strategy binds learning sensors to a channel with something to send)

@@ -66,6 +66,16 @@ STRATEGIES: dict[str, Strategy] = {s.name: s for s in (
 )}
 
 
+def strategy_fact(name: str, fact: str):
+    """What conf/config.yaml's ${strategy_fact:NAME,FACT} gives: the strategy's `channel`,
+    `learn_sensors`, or `sender` (its default predetermined sender, the first it takes). An unknown
+    name gives a placeholder, so that `validate` names strategy.name itself (not an interpolation)."""
+    if name not in STRATEGIES:
+        return False if fact == "learn_sensors" else str(name)
+    s = STRATEGIES[name]
+    return s.senders[0] if fact == "sender" else getattr(s, fact)
+
+
 def strategy_of(cfg) -> Strategy:
     name = cfg.strategy.name
     if name not in STRATEGIES:
@@ -73,4 +83,4 @@ def strategy_of(cfg) -> Strategy:
     return STRATEGIES[name]
 
 
-__all__ = ["Strategy", "STRATEGIES", "strategy_of"]
+__all__ = ["Strategy", "STRATEGIES", "strategy_fact", "strategy_of"]

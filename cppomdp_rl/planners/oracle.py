@@ -2,8 +2,8 @@
 
 It reads the simulator's state (privileged information no learned robot has) and, every slot,
 computes BFS distance fields on the current map — batched over grids and goals — then takes the
-move that descends the field toward its next goal. For data muling the next goal is the first node
-of the shorter visiting order. A move off the map or into an obstacle leaves the robot where it
+move that descends the field toward its next goal, which the task gives (`Scenario.plan_field`:
+for data muling the first node of the shorter visiting order). A move off the map or into an obstacle leaves the robot where it
 is, so it costs the field at the robot's own cell: at its goal the planner stays instead of
 stepping away and back. Among equally short moves it takes the one toward the vessel's row
 (then the fixed move order): progress toward the vessel survives drift, sideways alignment with an
@@ -51,11 +51,12 @@ class OraclePlanner(TensorDictModuleBase):
         self.env = env
 
     def goals(self) -> torch.Tensor:
-        """[B, 1 + T] cell ids: the vessel, then the targets (all points a plan may route through)."""
+        """[B, 1 + T] cell ids: the vessel, then the task's waypoints (all points a plan may route through)."""
         env = self.env
         pts = [env.vessel[:, None]]
-        if env.cfg.task == "muling":
-            pts.append(env.scenario.targets)
+        waypoints = env.scenario.waypoints()
+        if waypoints is not None:
+            pts.append(waypoints)
         return env.grid.cell_id(torch.cat(pts, 1))
 
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
@@ -66,21 +67,7 @@ class OraclePlanner(TensorDictModuleBase):
         free = (env.map.view(B, N, N) != OBSTACLE).repeat(n_goals, 1, 1)
         fields = distance_fields(free, goals.T.reshape(-1)).view(n_goals, B, N * N)
         here = grid.cell_id(env.pos)
-        goal = fields[0]  # vessel field
-        if env.cfg.task == "muling":
-            active = env.scenario.active
-            at = lambda f, cell: f.gather(1, cell[:, None]).squeeze(1)  # noqa: E731
-            t_cells = goals[:, 1:]
-            first = torch.zeros(B, dtype=torch.long, device=env.device)
-            if active.shape[1] == 2:
-                # tour cost via t0 then t1, and via t1 then t0
-                c01 = at(fields[1], here) + at(fields[2], t_cells[:, 0]) + at(fields[0], t_cells[:, 1])
-                c10 = at(fields[2], here) + at(fields[1], t_cells[:, 1]) + at(fields[0], t_cells[:, 0])
-                first = torch.where(active.all(-1), (c10 < c01).long(), active[:, 1].long())
-            target_field = torch.stack(list(fields[1:]), 1).gather(
-                1, first[:, None, None].expand(B, 1, N * N)
-            ).squeeze(1)
-            goal = torch.where(active.any(-1)[:, None], target_field, goal)
+        goal = env.scenario.plan_field(fields, here, goals[:, 1:])  # the task says where to head now
         nxt = env.pos[:, None, :] + grid.moves[None]  # [B, 4, 2]
         free_cells = env.map != OBSTACLE
         moves = grid.inside(nxt) & free_cells.gather(1, grid.cell_id(nxt.clamp(0, N - 1)))

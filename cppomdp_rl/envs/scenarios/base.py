@@ -67,6 +67,18 @@ class Scenario(abc.ABC):
     def stage(self, pos: torch.Tensor) -> torch.Tensor:
         """[B] float in [0, 1]: how far the mission has advanced (for sigma_schedule='progress')."""
 
+    # ---- what a planner that knows the true map heads for (planners/oracle.py)
+    def waypoints(self) -> torch.Tensor | None:
+        """[B, T, 2] the points a plan may route through before the vessel (muling's targets);
+        None: the plan heads straight for the vessel."""
+        return None
+
+    def plan_field(self, fields: torch.Tensor, here: torch.Tensor, waypoints: torch.Tensor) -> torch.Tensor:
+        """[B, N*N] the distance field the planner descends now. `fields` [1 + T, B, N*N] are the
+        path lengths to the vessel, then to each waypoint; `here` [B] the robot's cell id;
+        `waypoints` [B, T] the waypoints' cell ids."""
+        return fields[0]
+
 
 # Points are [..., 2] (x, y). The helpers split coordinates before broadcasting: a broadcast over
 # a middle dimension with a trailing dimension of 2 takes PyTorch's slow path (10x on CPU).

@@ -61,5 +61,22 @@ class Muling(Scenario):
         none_left = (n_active == 0) & closer(attempted, pos, vessel)
         return two_left | one_left | none_left
 
+    def waypoints(self):
+        return self.targets
+
+    def plan_field(self, fields, here, waypoints):
+        """The first target of the shorter visiting order while any is left, then the vessel."""
+        B, active = self.B, self.active
+        at = lambda f, cell: f.gather(1, cell[:, None]).squeeze(1)  # noqa: E731
+        first = torch.zeros(B, dtype=torch.long, device=self.device)
+        if active.shape[1] == 2:
+            # tour cost via t0 then t1, and via t1 then t0
+            c01 = at(fields[1], here) + at(fields[2], waypoints[:, 0]) + at(fields[0], waypoints[:, 1])
+            c10 = at(fields[2], here) + at(fields[1], waypoints[:, 1]) + at(fields[0], waypoints[:, 0])
+            first = torch.where(active.all(-1), (c10 < c01).long(), active[:, 1].long())
+        cells = fields.shape[-1]
+        target_field = torch.stack(list(fields[1:]), 1).gather(1, first[:, None, None].expand(B, 1, cells)).squeeze(1)
+        return torch.where(active.any(-1)[:, None], target_field, fields[0])
+
     def stage(self, pos):
         return (~self.active).sum(-1).float() / self.cfg.n_targets

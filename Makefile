@@ -12,6 +12,12 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e ".[dev]"
 	touch $(STAMP)
 
+# The optional faces for other stacks (pyproject's interop extra), for `make test-all`.
+INTEROP := $(VENV)/.installed-interop
+$(INTEROP): $(STAMP)
+	$(PY) -m pip install -q -e ".[dev,interop]"
+	touch $(INTEROP)
+
 install: $(STAMP)
 
 run: $(STAMP)
@@ -23,7 +29,7 @@ QUICK := not slow and not e2e and not results
 test: $(STAMP)  # unit and quick integration tests
 	$(PY) -m pytest tests -m "$(QUICK)"
 
-test-all: $(STAMP)  # every test, every tier (what CI runs)
+test-all: $(STAMP) $(INTEROP)  # every test, every tier (what CI runs), the interop faces' too
 	$(PY) -m pytest tests
 
 bench: $(STAMP)

@@ -16,6 +16,7 @@ LAYERS = (
     ("learners", ("learners",)),
     ("config", ("config",)),  # the schema of a run, which names the sim's and the learners' configs
     ("viz", ("viz",)),
+    ("interop", ("interop",)),  # the env's Gymnasium, Stable-Baselines3 and PettingZoo faces
     ("training", ("training",)),
     ("studies", ("studies",)),
     ("commands", ("cli", "bench", "__main__")),

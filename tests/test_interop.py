@@ -1,0 +1,136 @@
+"""The env's faces for other stacks (cppomdp_rl/interop/): each passes its stack's own checker, and
+plays the batched env's own trajectories. Optional dependencies (`pip install -e .[interop]`,
+which `make test-all` installs): without them these tests are skipped."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from tensordict.nn import TensorDictModuleBase, TensorDictSequential
+
+pytest.importorskip("gymnasium")
+pytest.importorskip("pettingzoo")
+pytest.importorskip("stable_baselines3")
+
+from cppomdp_rl.envs import CPPOMDPEnv, EnvConfig  # noqa: E402
+from cppomdp_rl.interop.gymnasium_env import RobotEnv  # noqa: E402
+from cppomdp_rl.interop.pettingzoo_env import CPPOMDPParallelEnv  # noqa: E402
+from cppomdp_rl.interop.sb3_vec_env import CPPOMDPVecEnv  # noqa: E402
+from cppomdp_rl.senders import make_sender  # noqa: E402
+
+SETTINGS = [dict(task="debris", channel="distributed"), dict(task="muling", channel="centralized"),
+            dict(task="muling", channel="oracle")]
+SENDER = {"distributed": "aloha", "centralized": "closest", "oracle": "silent"}
+
+
+class Fixed(TensorDictModuleBase):
+    """A robot that plays a given move sequence on every grid, for comparing trajectories."""
+
+    in_keys, out_keys = [("robot", "observation")], [("robot", "action")]
+
+    def __init__(self, moves):
+        super().__init__()
+        self.moves, self.t = moves, 0
+
+    def forward(self, td):
+        td.set(("robot", "action"), torch.full(td.batch_size, self.moves[self.t % len(self.moves)]))
+        self.t += 1
+        return td
+
+
+def batched_rewards(kw: dict, moves: list[int], seed: int, num_envs: int, slots: int) -> np.ndarray:
+    """[slots, num_envs] robot rewards of the batched env with the same sender and moves."""
+    cfg = EnvConfig(**kw)
+    env = CPPOMDPEnv(cfg, num_envs=num_envs, seed=seed)
+    policy = TensorDictSequential(Fixed(moves), make_sender(SENDER[kw["channel"]], cfg, seed=seed))
+    td, out = env.reset(), []
+    for _ in range(slots):
+        policy(td)
+        step, td = env.step_and_maybe_reset(td)
+        out.append(step.get(("next", "robot", "reward")).reshape(-1).numpy())
+    return np.stack(out)
+
+
+@pytest.mark.parametrize("kw", SETTINGS, ids=lambda kw: f"{kw['task']}-{kw['channel']}")
+def test_the_robot_env_passes_gymnasiums_and_sb3s_checkers(kw):
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    check_env(RobotEnv(sender=SENDER[kw["channel"]], **kw), skip_render_check=True)
+    sb3_check_env(RobotEnv(sender=SENDER[kw["channel"]], **kw), warn=False)
+
+
+def test_the_robot_env_plays_the_batched_envs_episodes():
+    kw, moves = dict(task="muling", channel="centralized"), [0, 1, 1, 2, 3, 0, 0]
+    env = RobotEnv(sender="closest", **kw)
+    env.reset(seed=5)
+    rewards, ends = [], 0
+    for t in range(250):  # past the end of the first episodes: reset() then plays the grid's next one
+        _, r, terminated, truncated, info = env.step(moves[t % len(moves)])
+        rewards.append(r)
+        if terminated or truncated:
+            assert set(info) == {"n_step", "success"}
+            ends += 1
+            env.reset()
+    assert ends >= 2
+    np.testing.assert_array_equal(np.asarray(rewards, np.float32), batched_rewards(kw, moves, 5, 1, 250)[:, 0])
+
+
+def test_a_sender_that_does_not_fit_the_channel_is_refused_naming_it():
+    with pytest.raises(ValueError, match="aloha"):
+        RobotEnv(sender="aloha", task="muling", channel="centralized")
+    with pytest.raises(ValueError, match="env.K_p"):
+        RobotEnv(sender="closest", K_p=0)
+
+
+def test_the_vec_env_steps_every_grid_at_once_as_the_batched_env_does():
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    kw, moves, B = dict(task="debris", channel="distributed"), [0, 0, 1, 3, 0], 6
+    venv = VecMonitor(CPPOMDPVecEnv(num_envs=B, sender="aloha", seed=2, **kw))
+    assert venv.reset().shape == (B, 4, 12, 12)
+    rewards, returns, running, episodes = [], [], np.zeros(B), 0
+    for t in range(220):
+        obs, r, done, infos = venv.step(np.full(B, moves[t % len(moves)]))
+        rewards.append(r)
+        running += r
+        for i in np.flatnonzero(done):  # VecMonitor reads the episode's return and length
+            assert infos[i]["episode"]["r"] == pytest.approx(running[i], rel=1e-5)
+            assert infos[i]["episode"]["l"] == infos[i]["n_step"]
+            assert infos[i]["terminal_observation"].shape == obs[i].shape
+            running[i], episodes = 0.0, episodes + 1
+    assert episodes >= B
+    np.testing.assert_array_equal(np.stack(rewards), batched_rewards(kw, moves, 2, B, 220))
+
+
+def test_sb3s_dqn_learns_on_the_vec_env():
+    from stable_baselines3 import DQN
+
+    venv = CPPOMDPVecEnv(num_envs=4, sender="closest", task="debris", channel="centralized")
+    model = DQN("MlpPolicy", venv, learning_starts=32, buffer_size=500, train_freq=4, seed=0).learn(200)
+    assert model.num_timesteps >= 200 and model._n_updates > 0
+
+
+@pytest.mark.parametrize("kw", SETTINGS, ids=lambda kw: f"{kw['task']}-{kw['channel']}")
+def test_the_parallel_env_passes_pettingzoos_api_and_seed_tests(kw):
+    from pettingzoo.test import parallel_api_test, parallel_seed_test
+
+    env = CPPOMDPParallelEnv(**kw)
+    assert env.possible_agents == ["robot", *(f"sensor_{g}" for g in range(EnvConfig(**kw).n_sensors))]
+    parallel_api_test(env, num_cycles=300)
+    parallel_seed_test(lambda: CPPOMDPParallelEnv(**kw))
+
+
+def test_the_parallel_env_counts_the_sensors_actions_on_communication_slots_only():
+    env = CPPOMDPParallelEnv(task="debris", channel="distributed")
+    obs, infos = env.reset(seed=1)
+    slots = []
+    while env.agents:
+        comm = infos["sensor_0"]["comm_slot"]
+        obs, rewards, term, trunc, infos = env.step({a: 1 if a != "robot" else 0 for a in env.agents})
+        slots.append(comm)
+        if comm:  # all nine buoys transmit: a collision, −η for every one of them
+            assert all(rewards[f"sensor_{g}"] < 0 for g in range(9))
+    K_p = EnvConfig().K_p
+    assert slots[:2 * K_p] == [k % K_p == 0 for k in range(2 * K_p)]

@@ -153,14 +153,19 @@ def sweep_overrides(study: str, recorded: dict) -> list[str]:
 
     flat = flatten(recorded)
     return [f"{k}={flat[k]}" for k in sweep_params(study) if not k.startswith("+") and k != "seed"
-            and not (REPO / "conf" / k).is_dir()] + [f"seed={recorded['seed']}"]
+            and not is_group(k)] + [f"seed={recorded['seed']}"]
+
+
+def is_group(key: str) -> bool:
+    """A swept config group (conf/<group>/), also one placed at a package (learner@robot)."""
+    return (REPO / "conf" / key.split("@", 1)[0]).is_dir()
 
 
 def group_options(study: str) -> list[list[str]]:
     """Every combination of the config groups a study sweeps (the link study's `link`), as overrides."""
     import itertools
 
-    groups = {k: str(v).split(",") for k, v in sweep_params(study).items() if (REPO / "conf" / k).is_dir()}
+    groups = {k: str(v).split(",") for k, v in sweep_params(study).items() if is_group(k)}
     return [[f"{k}={v}" for k, v in zip(groups, combo)] for combo in itertools.product(*groups.values())]
 
 

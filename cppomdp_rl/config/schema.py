@@ -19,6 +19,7 @@ from omegaconf import OmegaConf
 from ..envs.config import EnvConfig, finite_in
 from ..envs.fused import BACKENDS
 from ..envs.sensor_decision_env import credit_error
+from ..learners import LEARNERS
 from ..learners.dqn import DQNConfig
 from ..learners.networks import PRECISIONS, ROBOT_ONLY
 from ..senders import SENDERS
@@ -99,6 +100,10 @@ def register_configs(schema: type = None) -> None:
     belongs to: cppomdp_rl/studies/config.py) as conf/config.yaml's `train_schema`, and the resolvers."""
     cs = ConfigStore.instance()
     cs.store(name="train_schema", node=schema or TrainConfig)
+    # learner@robot=<name>: a learner other than DQN, whose config extends DQNConfig (learners/).
+    for name, learner in LEARNERS.items():
+        if name != "dqn":
+            cs.store(group="learner", name=name, node=learner)
     # ${run_id:} ends conf/config.yaml's run and sweep folders: runs started in the same second get
     # folders of their own. Cached per config, as ${now:} is: a sweep's jobs share their sweep folder.
     if not OmegaConf.has_resolver("run_id"):

@@ -9,8 +9,20 @@ import torch
 from ..envs.config import EnvConfig
 from .base import Learner, LearnerConfig
 from .dqn import DQNConfig
+from .pqn import PQNConfig
 
-LEARNERS: dict[str, type[LearnerConfig]] = {c.algorithm: c for c in (DQNConfig,)}
+LEARNERS: dict[str, type[LearnerConfig]] = {c.algorithm: c for c in (DQNConfig, PQNConfig)}
+
+
+def config_class_of(keys) -> type[LearnerConfig]:
+    """The registered learner config that a recorded section's `keys` belong to (a run's config.yaml
+    says its learner by its keys: PQN's extend DQN's): the smallest whose fields hold them all."""
+    from dataclasses import fields
+
+    fitting = [c for c in LEARNERS.values() if set(keys) <= {f.name for f in fields(c)}]
+    if not fitting:
+        raise ValueError(f"no learner has the keys {sorted(keys)}")
+    return min(fitting, key=lambda c: len(fields(c)))
 
 
 def make_learner(group: str, cfg: LearnerConfig, env_cfg: EnvConfig, device: torch.device | str = "cpu",
@@ -26,4 +38,4 @@ def greedy_policy(group: str, cfg: LearnerConfig, env_cfg: EnvConfig, device: to
     return cfg.associated_class().greedy_policy(group, cfg, env_cfg, device, precision)
 
 
-__all__ = ["LEARNERS", "Learner", "LearnerConfig", "make_learner", "greedy_policy"]
+__all__ = ["LEARNERS", "Learner", "LearnerConfig", "config_class_of", "make_learner", "greedy_policy"]

@@ -16,6 +16,7 @@ from omegaconf import OmegaConf
 
 from ..config import TrainConfig, validate
 from ..config.keys import CONTEXT_SECTIONS, RESUME_OVERRIDES
+from ..learners import config_class_of
 from ..machine import cpu_name, native_bf16, resolve_precision
 from . import checkpoint, figures
 from .evaluation import evaluate, evaluation_seed
@@ -36,7 +37,11 @@ def load_run_config(run_dir: Path, key: str = "resume", schema: type = TrainConf
     for section in CONTEXT_SECTIONS:
         if section in saved and section not in known:
             saved.pop(section)
-    return validate(OmegaConf.to_object(OmegaConf.merge(OmegaConf.structured(schema), saved)))
+    base = OmegaConf.structured(schema)
+    for group in ("robot", "sensors"):  # each group's learner, as its recorded keys say (PQN's extend DQN's)
+        if group in saved:
+            base[group] = OmegaConf.structured(config_class_of(saved[group].keys()))
+    return validate(OmegaConf.to_object(OmegaConf.merge(base, saved)))
 
 
 def check_resume_overrides(overrides: list[str]) -> None:

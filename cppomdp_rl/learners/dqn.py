@@ -420,17 +420,21 @@ class DQNLearner:
         if demo is not None:
             q = self.greedy[0](demo.select(self.keys["observation"]).clone()).get(self.keys["action_value"])
             loss = loss + c.demo_weight * large_margin_loss(q.float(), demo.get(self.keys["action"]), c.demo_margin)
-        if not torch.isfinite(loss):
-            raise NonFiniteLoss(f"{self.group} DQN loss is {loss.item()} at gradient step {self.grad_steps}")
-        self.optim.zero_grad(set_to_none=True)
-        loss.backward()
-        torch.nn.utils.clip_grad_norm_(self._value_params(), c.max_grad_norm)
-        self.optim.step()
+        self._descend(loss, "DQN")
         if c.prioritized:
             self.buffer.update_tensordict_priority(rows)
         self.updater.step()
         self.grad_steps += 1
         return loss.item()
+
+    def _descend(self, loss: torch.Tensor, what: str) -> None:
+        """One optimizer step on `loss` with the gradient norm clipped; a NonFiniteLoss first if it is not finite."""
+        if not torch.isfinite(loss):
+            raise NonFiniteLoss(f"{self.group} {what} loss is {loss.item()} at gradient step {self.grad_steps}")
+        self.optim.zero_grad(set_to_none=True)
+        loss.backward()
+        torch.nn.utils.clip_grad_norm_(self._value_params(), self.cfg.max_grad_norm)
+        self.optim.step()
 
     def buffer_keys(self, demo: TensorDictBase) -> list:
         """The keys of a replay row (what `transitions` writes; the buffers add their own "index")."""

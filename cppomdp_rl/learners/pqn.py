@@ -26,7 +26,7 @@ from typing import ClassVar
 import torch
 from tensordict import TensorDictBase
 
-from .dqn import DQNConfig, DQNLearner, NonFiniteLoss
+from .dqn import DQNConfig, DQNLearner
 
 
 @dataclass
@@ -108,12 +108,7 @@ class PQNLearner(DQNLearner):
                 q = q_net(part.select(k["observation"]).clone()).get(k["action_value"]).float()
                 chosen = q.gather(-1, part.get(k["action"])[:, None]).squeeze(-1)
                 loss = torch.nn.functional.mse_loss(chosen, target[rows])
-                if not torch.isfinite(loss):
-                    raise NonFiniteLoss(f"{self.group} PQN loss is {loss.item()} at gradient step {self.grad_steps}")
-                self.optim.zero_grad(set_to_none=True)
-                loss.backward()
-                torch.nn.utils.clip_grad_norm_(self._value_params(), c.max_grad_norm)
-                self.optim.step()
+                self._descend(loss, "PQN")
                 self.grad_steps += 1
                 total, steps = total + loss.item(), steps + 1
         return total / steps

@@ -53,7 +53,7 @@ def test_a_config_built_in_code_with_another_name_is_refused():
 def test_a_free_choice_within_the_strategy_is_kept():
     cfg = compose_cfg("+experiment=djcc_debris", "budget=smoke", "strategy.sender=closest")
     assert cfg.strategy.sender == "closest" and cfg.experiment == "djcc_debris"
-    assert set(STRATEGIES) == {"cjcc", "djcc", "cc", "rc", "oc"}
+    assert set(STRATEGIES) == {"cjcc", "djcc", "cc", "rc", "oc", "nc"}
 
 
 @pytest.mark.e2e

@@ -33,6 +33,7 @@ LATER_DEFAULTS = {f"{g}.{k}": v for g in ("robot", "sensors")
                                ("demo_margin", 0.8), ("demo_weight", 1.0), ("demo_pretrain_steps", 0))}
 LATER_DEFAULTS["compile"] = False
 LATER_DEFAULTS["budget.curve_n_test"] = 0
+LATER_DEFAULTS["env.n_robots"] = 1
 # Keys that a run's identity hashed before they left its config, at the value every run without them
 # had: study.summary was part of the run's config until the study section moved out of it.
 RETIRED = {"study.summary": None}

@@ -23,7 +23,7 @@ from ..learners import LEARNERS
 from ..learners.dqn import DQNConfig
 from ..learners.networks import PRECISIONS, ROBOT_ONLY
 from ..senders import SENDERS
-from .strategies import STRATEGIES, strategy_fact, strategy_of
+from .strategies import STRATEGIES, robots_suffix, strategy_fact, strategy_of
 
 
 
@@ -114,6 +114,8 @@ def register_configs(schema: type = None) -> None:
     # written once, in config/strategies.py (conf/config.yaml).
     if not OmegaConf.has_resolver("strategy_fact"):
         OmegaConf.register_new_resolver("strategy_fact", strategy_fact)
+    if not OmegaConf.has_resolver("robots_suffix"):  # ${robots_suffix:${env.n_robots}}: a team's run name
+        OmegaConf.register_new_resolver("robots_suffix", robots_suffix)
     if not OmegaConf.has_resolver("seed0_else"):
         OmegaConf.register_new_resolver("seed0_else", lambda seed, first, rest: first if int(seed) == 0 else rest)
 
@@ -179,6 +181,13 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     for key, value, default in (("learner", sn.learner, "independent"), ("credit", sn.credit, "window")):
         need(s.learn_sensors or value == default, f"sensors.{key}", value,
              f"{default!r} with strategy.name={s.name!r}, whose sensors do not learn")
+    if cfg.env.n_robots > 1:  # what the team env and the robot group's shared network do not (yet) cover
+        need(cfg.env_backend != "fused", "env_backend", cfg.env_backend,
+             "'auto' or 'torch' with env.n_robots > 1 (several robots run on the tensor step)")
+        need(cfg.robot.algorithm == "dqn", "learner@robot", cfg.robot.algorithm, "dqn with env.n_robots > 1")
+        for key, off in (("prioritized", False), ("n_steps", 1), ("demo_planner", None)):
+            need(getattr(cfg.robot, key) == off, f"robot.{key}", getattr(cfg.robot, key),
+                 f"{off!r} with env.n_robots > 1 (not built for a team of robots)")
     credit = credit_error(sn.credit, cfg.env)  # the check SensorDecisionEnv makes, before any work
     if credit:
         raise ValueError(credit)

@@ -1,8 +1,8 @@
-"""The five strategies of the paper, each one object that owns what makes it that strategy.
+"""The paper's five strategies and a silent benchmark (NC), each one object that owns what makes it that strategy.
 
 A strategy fixes the channel, whether the sensors learn, which predetermined senders it may use
 (round 1 of JCC, or the benchmark's only sender) and which sender acts in each phase. The run's
-name is `<strategy>_<task>`. A config whose `strategy.*`, `env.channel` or `experiment` keys
+name is `<strategy>_<task>` (`_<L>robots` appended for a team of L robots). A config whose `strategy.*`, `env.channel` or `experiment` keys
 contradict the strategy named by `strategy.name` is rejected naming both keys, so that no run is
 ever labelled as a strategy it is not (`+experiment=cjcc_muling env.channel=distributed` would
 otherwise train DJCC's channel under CJCC's name).
@@ -23,8 +23,8 @@ class Strategy:
     senders: tuple[str, ...]  # the predetermined senders this strategy may use
     about: str
 
-    def run_name(self, task: str) -> str:
-        return f"{self.name}_{task}"
+    def run_name(self, task: str, n_robots: int = 1) -> str:
+        return f"{self.name}_{task}{robots_suffix(n_robots)}"
 
     def check(self, cfg) -> None:
         """Raise a ValueError naming both keys where `cfg` (a TrainConfig) contradicts this strategy."""
@@ -41,7 +41,7 @@ class Strategy:
         if s.sender not in self.senders:
             raise ValueError(f"strategy.sender={s.sender!r} contradicts strategy.name={self.name!r} ({self.about}): "
                              f"{self.name} takes strategy.sender in {self.senders}")
-        clash("experiment", cfg.experiment, self.run_name(cfg.env.task))
+        clash("experiment", cfg.experiment, self.run_name(cfg.env.task, cfg.env.n_robots))
 
     def sender_for(self, phase, policies: dict, cfg, seed: int):
         """The sensors' policy in `phase`: the learned sensors' greedy policy (`policies["sensors"]`)
@@ -63,7 +63,13 @@ STRATEGIES: dict[str, Strategy] = {s.name: s for s in (
     Strategy("cc", "centralized", False, ("closest",), "the closest block, only the robot learns"),
     Strategy("rc", "centralized", False, ("random",), "a random block, only the robot learns"),
     Strategy("oc", "oracle", False, ("silent",), "the whole map every slot, only the robot learns"),
+    Strategy("nc", "distributed", False, ("silent",), "no communication: every buoy silent, only the robot learns"),
 )}
+
+
+def robots_suffix(n_robots) -> str:
+    """What a team adds to the run's name (conf/config.yaml's ${robots_suffix:...}): cc_muling_2robots."""
+    return "" if int(n_robots) == 1 else f"_{int(n_robots)}robots"
 
 
 def strategy_fact(name: str, fact: str):
@@ -83,4 +89,4 @@ def strategy_of(cfg) -> Strategy:
     return STRATEGIES[name]
 
 
-__all__ = ["Strategy", "STRATEGIES", "strategy_fact", "strategy_of"]
+__all__ = ["Strategy", "STRATEGIES", "robots_suffix", "strategy_fact", "strategy_of"]

@@ -18,6 +18,8 @@ SIGMA_SCHEDULES = ("constant", "progress")
 # Rewards and penalties are float32 in the env and the DQN targets: bounded far below overflow.
 MAX_REWARD = 1e6
 MAX_DRIFT_POWER = 100.0
+MAX_TARGETS = 8
+MAX_ROBOTS = 8
 
 
 @dataclass
@@ -42,6 +44,9 @@ class EnvConfig:
     # (targets left, out of sight) from "go home" (all visited): the observation is the same.
     targets_left_in_obs: bool = False
     n_targets: int = 2  # data muling
+    # Robots on the grid (docs/model.md, "Several robots"): 1 is the paper's setting (CPPOMDPEnv);
+    # more run in TeamEnv (envs/team_env.py), which shares the scenarios and channels.
+    n_robots: int = 1
     drift_power: float = 2.0  # P(z') ∝ (N - |z' - z|)^drift_power for openings and targets
     aoi_cap: int = 0  # AoI value that stands for "never seen"; 0 means K
     robot_cell_stays_free: bool = True  # a moving wall never closes over the robot's own cell
@@ -105,11 +110,16 @@ class EnvConfig:
         need(finite_in(self.rho, 0, MAX_REWARD, open_lo=True), "rho", f"finite, in (0, {MAX_REWARD:g}]")
         need(finite_in(self.sigma, 0, MAX_REWARD), "sigma", f"finite, in [0, {MAX_REWARD:g}]")
         need(finite_in(self.eta, 0, MAX_REWARD), "eta", f"finite, in [0, {MAX_REWARD:g}]")
-        need(isinstance(self.n_targets, int) and 1 <= self.n_targets <= 2, "n_targets", "1 or 2")
+        need(isinstance(self.n_targets, int) and 1 <= self.n_targets <= MAX_TARGETS, "n_targets",
+             f"an integer in [1, {MAX_TARGETS}]")
+        need(isinstance(self.n_robots, int) and 1 <= self.n_robots <= min(self.N, MAX_ROBOTS), "n_robots",
+             f"an integer in [1, {min(self.N, MAX_ROBOTS)}] (the robots start on distinct cells of the bottom row)")
         need(finite_in(self.drift_power, 0, MAX_DRIFT_POWER), "drift_power", f"finite, in [0, {MAX_DRIFT_POWER:g}]")
         drift_cdf(self.N, self.drift_power)  # the dynamics' table itself must be finite (N**drift_power)
         need(isinstance(self.aoi_cap, int) and 0 <= self.aoi_cap <= 255, "aoi_cap", "an integer in [0, 255] (0 means K)")
         need(self.aoi_max <= 255, "K", "<= 255 unless aoi_cap is set (AoI is stored as uint8)")
         need(isinstance(self.link, LinkConfig), "link", "an env.link config (channels/link.py)")
         self.link.validate(not CHANNELS[self.channel].whole_map, self.K)
+        need(self.n_robots == 1 or not self.link.active, "n_robots",
+             "1 under a lossy or delayed env.link (several robots have the ideal link only)")
         return self

@@ -51,6 +51,8 @@ from .config import EnvConfig
 from .grid import FREE, OBSTACLE, UNKNOWN, Grid
 from .scenarios import SCENARIOS
 from .scenarios.base import same_cell
+from .checks import check_action
+from .slot_end import close_slot
 
 LINK_SEED = 0x4C494E4B  # the link's generator: the env's seed XOR this
 
@@ -85,7 +87,10 @@ class CPPOMDPEnv(EnvBase):
         if not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs={num_envs!r} is invalid: must be an integer >= 1")
         # Before any work: a bad value raises here. The fused step knows only the built-in classes.
-        builtin = fused.supports(SCENARIOS[cfg.task], CHANNELS[cfg.channel], cfg.link)
+        if cfg.n_robots != 1:
+            raise ValueError(f"env.n_robots={cfg.n_robots}: CPPOMDPEnv has one robot; several run in TeamEnv "
+                             "(envs.make_env picks the env for a config)")
+        builtin = fused.supports(SCENARIOS[cfg.task], CHANNELS[cfg.channel], cfg.link, cfg.n_targets)
         backend = fused.resolve(backend, device, builtin)
         super().__init__(batch_size=torch.Size([num_envs]), device=torch.device(device))
         self.cfg, self.B, self.backend = cfg, num_envs, backend
@@ -361,20 +366,8 @@ class CPPOMDPEnv(EnvBase):
         Called before the step changes anything, for both backends alike: a rejected step leaves the
         env as it was, and no backend reads a bad index its own way (the tensor step would take -1
         as the last move or block, the distributed channel any value but 1 as silence)."""
-        group = key[0]
-        shape = (self.B,) if group == "robot" else (self.B, self.G)
-        n = 4 if group == "robot" else self.cfg.sensor_actions
-        if not isinstance(action, torch.Tensor):
-            raise ValueError(f"{key} is missing or not a tensor: got {type(action).__name__}")
-        if action.dtype.is_floating_point or action.dtype.is_complex or action.dtype == torch.bool:
-            raise ValueError(f"{key} has dtype {action.dtype}: must be an integer tensor of action indices")
-        if tuple(action.shape) != shape:
-            raise ValueError(f"{key} has shape {tuple(action.shape)}: must be {shape}")
-        action = action.long()
-        lo, hi = torch.stack(list(torch.aminmax(action))).tolist()  # B, G >= 1; one device sync
-        if lo < 0 or hi >= n:
-            raise ValueError(f"{key}={lo if lo < 0 else hi} is out of range: must be in [0, {n})")
-        return action
+        shape, n = ((self.B,), 4) if key[0] == "robot" else ((self.B, self.G), self.cfg.sensor_actions)
+        return check_action(key, action, shape, n)
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         action = self.checked_action(("robot", "action"), tensordict.get(("robot", "action"), None))
@@ -432,15 +425,7 @@ class CPPOMDPEnv(EnvBase):
         self.obs = obs
 
         # 4. Sensor reward shares and episode counters.
-        self.window_collided = torch.where(comm[:, None], d.collided, self.window_collided)
-        sensor_reward = torch.where(self.window_collided | ~live[:, None], 0.0, reward[:, None])
-        sensor_reward = sensor_reward - cfg.eta * (d.collided & comm[:, None]).float()
-        self.ep_return = self.ep_return + reward
-        self.ep_tx = self.ep_tx + d.transmissions * comm
-        self.ep_coll = self.ep_coll + (comm & d.collided.any(-1)).long()
-        self.ep_deliv = self.ep_deliv + (d.block >= 0).long()
-        self.terminated = self.terminated | success
-        self.truncated = self.truncated | (live & ~success & (self.k >= cfg.K))
+        sensor_reward = close_slot(self, d, comm, live, reward, success)
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(grid.cell_id(self.pos[live]), minlength=cfg.N**2)
             self._count_deliveries(sent_from, got_through)

@@ -39,6 +39,8 @@ def credit_error(credit: str, cfg) -> str | None:
     """Why the sensor credit `credit` cannot run on the env config `cfg`; None when it can."""
     if credit not in CREDITS:
         return f"sensors.credit={credit!r} is invalid: choose one of {CREDITS}"
+    if credit == "difference" and cfg.n_robots > 1:
+        return f"sensors.credit='difference' replays one robot's grids: env.n_robots must be 1 (got {cfg.n_robots})"
     if credit == "difference" and (not CHANNELS[cfg.channel].collides or cfg.link.active):
         return ("sensors.credit='difference' needs buoys that can stay silent over the ideal link: "
                 f"env.channel='distributed' and env.link.model='ideal' (got {cfg.channel!r}, {cfg.link.model!r})")
@@ -125,7 +127,7 @@ class SensorDecisionEnv(EnvBase):
             nxt = env.step(td).get("next")
             if window is not None:
                 window += nxt.get(("sensors", "reward"))  # frozen rows add 0 after their episode ends
-            robot += nxt.get(("robot", "reward")).squeeze(-1)  # 0 on frozen rows too
+            robot += nxt.get(("robot", "reward")).reshape(env.B, -1).sum(-1)  # the team's; 0 on frozen rows too
             if colliders is None:  # decided at the window's communication slot, its first
                 colliders = (env.window_collided & live[:, None]).sum(-1)
             td = nxt.set(("sensors", "action"), td.get(("sensors", "action")))

@@ -215,8 +215,8 @@ class DQNLearner:
         # Rows the demonstration buffer holds (training/demonstrations.py: capacity); 0: demo_episodes × K.
         self.demo_capacity = demo_capacity or (cfg.demo_episodes * env_cfg.K if cfg.demo_planner else 0)
         self.group, self.cfg, self.env_cfg, self.device = group, cfg, env_cfg, torch.device(device)
-        if group == "robot":
-            n_actions, self.shape = 4, ()
+        if group == "robot":  # several robots share one network, trained on every robot's transitions
+            n_actions, self.shape = 4, ((env_cfg.n_robots,) if env_cfg.n_robots > 1 else ())
         else:
             n_actions, self.shape = env_cfg.sensor_actions, (env_cfg.n_sensors,)
         self.n_actions = n_actions

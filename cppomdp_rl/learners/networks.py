@@ -62,7 +62,7 @@ class EgoCentre(nn.Module):
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         N, lead = self.N, x.shape[:-3]
         x = x.reshape(-1, 4, N * N)
-        pos = x[:, 2].argmax(-1)
+        pos = (x[:, 2] == 1).to(torch.uint8).argmax(-1)  # itself (a teammate, with several robots, is 2)
         ry, rx = pos // N, pos % N
         ys, xs = ry[:, None] + self.offsets, rx[:, None] + self.offsets  # [b, 2N-1]
         valid = ((ys >= 0) & (ys < N))[:, :, None] & ((xs >= 0) & (xs < N))[:, None, :]

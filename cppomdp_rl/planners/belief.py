@@ -38,6 +38,9 @@ class BeliefPlanner(TensorDictModuleBase):
         super().__init__()
         if not staleness >= 0:
             raise ValueError(f"staleness={staleness!r} is invalid: must be >= 0")
+        if env.cfg.n_robots != 1:
+            raise ValueError(f"the belief planner drives one robot: env.n_robots={env.cfg.n_robots} needs the oracle "
+                             "planner or a learned team")
         self.env, self.staleness = env, float(staleness)
 
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:

@@ -62,20 +62,22 @@ class OraclePlanner(TensorDictModuleBase):
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
         env, grid = self.env, self.env.grid
         B, N = env.B, env.cfg.N
+        pos = env.pos.view(B, -1, 2)  # [B, robots, 2]: each robot plans alone on the team's targets
         goals = self.goals()
         n_goals = goals.shape[1]
         free = (env.map.view(B, N, N) != OBSTACLE).repeat(n_goals, 1, 1)
         fields = distance_fields(free, goals.T.reshape(-1)).view(n_goals, B, N * N)
-        here = grid.cell_id(env.pos)
-        goal = env.scenario.plan_field(fields, here, goals[:, 1:])  # the task says where to head now
-        nxt = env.pos[:, None, :] + grid.moves[None]  # [B, 4, 2]
+        here = grid.cell_id(pos)
+        goal = env.scenario.plan_field(fields, here, goals[:, 1:])  # [B, robots, N*N]: where to head now
+        nxt = pos[:, :, None, :] + grid.moves  # [B, robots, 4, 2]
         free_cells = env.map != OBSTACLE
-        moves = grid.inside(nxt) & free_cells.gather(1, grid.cell_id(nxt.clamp(0, N - 1)))
-        lands = torch.where(moves[..., None], nxt, env.pos[:, None, :])  # a blocked move stays put
-        cost = goal.gather(1, grid.cell_id(lands))
-        rows_to_vessel = (lands[..., 1] - env.vessel[:, None, 1]).abs()
+        moves = grid.inside(nxt) & free_cells.gather(1, grid.cell_id(nxt.clamp(0, N - 1)).flatten(1)).view(nxt.shape[:-1])
+        lands = torch.where(moves[..., None], nxt, pos[:, :, None, :])  # a blocked move stays put
+        cost = goal.gather(2, grid.cell_id(lands))
+        rows_to_vessel = (lands[..., 1] - env.vessel[:, None, None, 1]).abs()
         key = cost * (N + 1) + rows_to_vessel  # path length first, then the vessel's row
-        tensordict.set(("robot", "action"), key.argmin(-1))  # then the first minimum: fixed move order
+        action = key.argmin(-1)  # then the first minimum: fixed move order
+        tensordict.set(("robot", "action"), action.view(env.pos.shape[:-1]))
         return tensordict
 
 

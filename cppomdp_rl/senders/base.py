@@ -70,10 +70,12 @@ class BlockChooser(Sender):
         return torch.nn.functional.one_hot(block, self.cfg.G)  # the chosen buoy alone transmits
 
 
-def robot_xy(robot_obs: torch.Tensor) -> torch.Tensor:
-    """[B, 2] (x, y) of the robot from its one-hot observation channel."""
-    N = robot_obs.shape[-1]
-    cell = robot_obs[:, 2].reshape(robot_obs.shape[0], -1).argmax(-1)
+def robot_xy(robot_obs: torch.Tensor, label: int | torch.Tensor = 1) -> torch.Tensor:
+    """[B, 2] (x, y) of the robot whose cell holds `label` (an int or [B]) in the position channel:
+    1 for the one robot; with several (TeamEnv's sensor observation) robot l holds l + 1."""
+    B, N = robot_obs.shape[0], robot_obs.shape[-1]
+    label = torch.as_tensor(label, device=robot_obs.device).reshape(-1, 1)
+    cell = (robot_obs[:, 2].reshape(B, -1) == label).to(torch.uint8).argmax(-1)
     return torch.stack([cell % N, cell // N], -1)
 
 

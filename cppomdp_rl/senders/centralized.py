@@ -15,10 +15,12 @@ class RandomBlock(BlockChooser):
 
 
 class ClosestBlock(BlockChooser):
-    """CC: the block whose centre is closest to the robot (ties: lowest block index)."""
+    """CC: the block whose centre is closest to the robot (ties: lowest block index); with several
+    robots, to each robot in turn, one per communication period."""
 
     def choose(self, robot_obs, slot):
-        xy = robot_xy(robot_obs).float()
+        turn = (slot // self.cfg.K_p) % self.cfg.n_robots + 1
+        xy = robot_xy(robot_obs, turn).float()
         d = ((xy[:, None, :] - self.grid(robot_obs.device).block_centres[None]) ** 2).sum(-1)
         return d.argmin(-1)  # argmin returns the first minimum: the lowest index wins ties
 

@@ -13,7 +13,7 @@ import torch
 from tensordict.nn import TensorDictModuleBase, TensorDictSequential
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-from ..envs import CPPOMDPEnv, EnvConfig
+from ..envs import EnvConfig, make_env
 
 PERCENTILES = (5, 25, 50, 75, 95)
 
@@ -90,7 +90,7 @@ def evaluate(
     """`robot` is a policy module or a planner's name, "oracle" or "belief" (planners need the env
     they plan in, so they are built here)."""
     num_envs = max(1, min(num_envs, n_episodes))
-    env = CPPOMDPEnv(env_cfg, num_envs=num_envs, device=device, seed=seed, record_heatmaps=True, backend=backend)
+    env = make_env(env_cfg, num_envs=num_envs, device=device, seed=seed, record_heatmaps=True, backend=backend)
     extra = torch.arange(num_envs, device=env.device) < n_episodes % num_envs
     quota = n_episodes // num_envs + extra.long()
     if isinstance(robot, str):
@@ -102,7 +102,8 @@ def evaluate(
     policy = TensorDictSequential(robot, sender)
     played = torch.zeros(num_envs, dtype=torch.long, device=env.device)
     link = ("deliveries", "lost", "delayed") if env.link is not None else ()  # the link's counters
-    rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions", *link)}
+    team = ("robot_n_step", "robot_docked") if env_cfg.n_robots > 1 else ()  # the slot each robot docked
+    rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions", *link, *team)}
     repeats = RepeatCounter(num_envs, env.device) if env.channel.action_is_block else None
     td = env.reset()
     with set_exploration_type(ExplorationType.DETERMINISTIC):
@@ -131,6 +132,9 @@ def evaluate(
         out["link_loss_rate"] = out["link_lost"] / max(out["link_deliveries"], 1)
     if repeats is not None:
         out["block_repeat_rate"] = repeats.rate()
+    if team:  # per robot: the median slot it docked (the episode's last when it never did) and how often it did
+        out["robot_n_step_p50"] = np.median(arr["robot_n_step"], 0).tolist()
+        out["robot_docked_rate"] = arr["robot_docked"].mean(0).tolist()
     heat = env.heatmaps()
     out["heatmap_visits"] = (heat["visits"] / heat["visits"].sum().clamp(min=1)).cpu().tolist()
     out["heatmap_blocks"] = (heat["blocks"] / heat["blocks"].sum().clamp(min=1)).cpu().tolist()

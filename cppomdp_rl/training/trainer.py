@@ -24,7 +24,7 @@ from tqdm.auto import tqdm
 
 from ..config import TrainConfig, strategy_of
 from ..config.keys import LATER_DEFAULTS, RETIRED, TRAJECTORY_FREE, flatten
-from ..envs import CPPOMDPEnv
+from ..envs import make_env
 from ..envs.sensor_decision_env import SensorDecisionEnv
 from ..learners import Learner, make_learner
 from ..machine import resolve_precision
@@ -272,7 +272,7 @@ class Trainer:
         seed = chunk_seed(cfg.seed, phase.index, chunk)
         learner.start_chunk(seed)
         num_envs, frames_per_env = b.collector_shape(phase.group)
-        env = CPPOMDPEnv(cfg.env, num_envs=num_envs, device=self.device, seed=seed, backend=cfg.env_backend)
+        env = make_env(cfg.env, num_envs=num_envs, device=self.device, seed=seed, backend=cfg.env_backend)
         if phase.group == "robot":
             policy = TensorDictSequential(learner.explore, self.sender_for(phase, seed))
             run_env = env

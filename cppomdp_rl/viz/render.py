@@ -29,7 +29,7 @@ from typing import Optional
 import numpy as np
 import torch
 
-from ..envs import CPPOMDPEnv, EnvConfig
+from ..envs import CPPOMDPEnv, EnvConfig, TeamEnv, make_env
 from ..envs.channels import CHANNELS
 from ..envs.grid import FREE, OBSTACLE, TARGET, UNKNOWN
 
@@ -66,7 +66,7 @@ class Slot:
     true_map: np.ndarray  # [N, N] uint8 cell codes, row 0 at the bottom
     belief: np.ndarray  # [N, N] uint8
     aoi: np.ndarray  # [N, N] uint8
-    robot: tuple[int, int]  # (x, y)
+    robots: tuple[tuple[int, int], ...]  # (x, y) of each robot
     vessel: tuple[int, int]
     sent_at: Optional[int] = None  # the last communication slot before k (None: none yet)
     block: int = -1  # the block delivered from it, -1 if none
@@ -83,11 +83,17 @@ class Episode:
     cfg: EnvConfig
 
 
-def _snapshot(env: CPPOMDPEnv, sent: dict) -> Slot:
+def _snapshot(env: CPPOMDPEnv | TeamEnv, sent: dict) -> Slot:
+    """Grid 0's slot. With several robots the belief shown is the team's freshest per cell (what
+    the sensors observe), and every robot is drawn in its own colour."""
     N = env.cfg.N
     grid = lambda t: t[0].reshape(N, N).cpu().numpy().copy()  # noqa: E731
-    return Slot(int(env.k[0]), grid(env.map), grid(env.belief), grid(env.aoi), tuple(env.pos[0].tolist()),
-                tuple(env.vessel[0].tolist()), **sent)
+    belief, aoi = env.belief, env.aoi
+    if belief.dim() == 3:  # [B, robots, N*N]
+        freshest = aoi.argmin(1, keepdim=True)
+        belief, aoi = belief.gather(1, freshest)[:, 0], aoi.gather(1, freshest)[:, 0]
+    robots = tuple(tuple(p) for p in env.pos[0].view(-1, 2).tolist())
+    return Slot(int(env.k[0]), grid(env.map), grid(belief), grid(aoi), robots, tuple(env.vessel[0].tolist()), **sent)
 
 
 @torch.no_grad()
@@ -98,7 +104,7 @@ def record(env_cfg: EnvConfig, robot, sender, episodes: int, seed: int, device: 
     from tensordict.nn import TensorDictSequential
     from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-    env = CPPOMDPEnv(env_cfg, num_envs=1, device=device, seed=seed, backend=backend)
+    env = make_env(env_cfg, num_envs=1, device=device, seed=seed, backend=backend)
     if isinstance(robot, str):
         from ..planners import PLANNERS
 
@@ -133,6 +139,15 @@ def record(env_cfg: EnvConfig, robot, sender, episodes: int, seed: int, device: 
 
 
 # ---------------------------------------------------------------------------- drawing
+def robot_colour(i: int, n: int) -> tuple[float, float, float]:
+    """The one robot in the robot colour; several in matplotlib's qualitative cycle (tab10)."""
+    if n == 1:
+        return COLOURS["robot"]
+    import matplotlib
+
+    return tuple(matplotlib.colormaps["tab10"](i % 10)[:3])
+
+
 def _rgb(name: str) -> np.ndarray:
     return np.asarray(COLOURS[name], dtype=float)
 
@@ -191,7 +206,8 @@ class Renderer:
             ax = self.axes[name]
             self.images[name] = ax.imshow(np.ones((N * SUB, N * SUB, 3)), origin="lower", animated=True,
                                           extent=(-0.5, N - 0.5, -0.5, N - 0.5), interpolation="nearest")
-            self.robots[name] = ax.add_patch(Circle((0, 0), 0.36, color=COLOURS["robot"], animated=True))
+            self.robots[name] = [ax.add_patch(Circle((0, 0), 0.36, color=robot_colour(i, cfg.n_robots), animated=True))
+                                 for i in range(cfg.n_robots)]
             self.outlines[name] = [ax.add_patch(Rectangle(
                 ((c % bps) * self.b - 0.5, (c // bps) * self.b - 0.5), self.b, self.b, fill=False, lw=2.4,
                 animated=True)) for c in range(cfg.C)]
@@ -201,7 +217,8 @@ class Renderer:
                                 for v in range(self.b, N, self.b)]
             self.images[name].grid_lines = self.grid_lines  # drawn over the image, under the robot
         self.axes["true"].set_title("true map", fontsize=10)
-        self.axes["belief"].set_title("robot's belief (darker: older)", fontsize=10)
+        self.axes["belief"].set_title("robot's belief (darker: older)" if cfg.n_robots == 1 else
+                                      "the team's freshest belief", fontsize=10)
         ax = self.axes["channel"]
         ax.set_xlim(-0.5, bps - 0.5)
         ax.set_ylim(-0.5, bps - 0.5)
@@ -260,8 +277,9 @@ class Renderer:
                 rect.set_edgecolor(COLOURS[kind])
                 rect.set_linestyle("--" if kind == "collision" else "-")
                 ax.draw_artist(rect)
-            self.robots[name].center = s.robot
-            ax.draw_artist(self.robots[name])
+            for patch, xy in zip(self.robots[name], s.robots):
+                patch.center = xy
+                ax.draw_artist(patch)
         ax = self.axes["channel"]
         for c, kind in marked.items():
             self.cells[c].set_facecolor(COLOURS[kind])

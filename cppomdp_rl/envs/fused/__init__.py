@@ -74,14 +74,15 @@ def build_name(source: Path) -> str:
     return f"cppomdp_fused_step_{digest}"
 
 
-def supports(scenario_cls, channel_cls, link=None) -> bool:
-    """True for the scenario and channel classes step.cpp implements, over the ideal link (a new
-    class, or a lossy or delayed link, runs on 'torch')."""
+def supports(scenario_cls, channel_cls, link=None, n_targets: int = 2) -> bool:
+    """True for the scenario and channel classes step.cpp implements, over the ideal link, with at
+    most two targets (a new class, a lossy or delayed link, or more targets run on 'torch')."""
     from ..channels import Centralized, Distributed, Oracle
     from ..scenarios import Debris, Muling
 
     ideal = link is None or not link.active
-    return scenario_cls in (Debris, Muling) and channel_cls in (Centralized, Distributed, Oracle) and ideal
+    return (scenario_cls in (Debris, Muling) and channel_cls in (Centralized, Distributed, Oracle) and ideal
+            and n_targets <= 2)
 
 
 def resolve(backend: str, device, supported: bool = True) -> str:
@@ -94,7 +95,7 @@ def resolve(backend: str, device, supported: bool = True) -> str:
             raise ValueError(f"backend='fused' runs on the CPU only, not on device={str(device)!r}; use 'torch' or 'auto'")
         if not supported:
             raise ValueError("backend='fused' implements only the built-in scenarios and channels over env.link's "
-                             "ideal link (model 'ideal', delay 0); use 'torch' or 'auto'")
+                             "ideal link (model 'ideal', delay 0), with env.n_targets <= 2; use 'torch' or 'auto'")
         load()
         return "fused"
     if backend == "auto" and on_cpu and supported:

@@ -74,10 +74,10 @@ class Scenario(abc.ABC):
         return None
 
     def plan_field(self, fields: torch.Tensor, here: torch.Tensor, waypoints: torch.Tensor) -> torch.Tensor:
-        """[B, N*N] the distance field the planner descends now. `fields` [1 + T, B, N*N] are the
-        path lengths to the vessel, then to each waypoint; `here` [B] the robot's cell id;
-        `waypoints` [B, T] the waypoints' cell ids."""
-        return fields[0]
+        """[B, robots, N*N] the distance field each robot descends now. `fields` [1 + T, B, N*N] are
+        the path lengths to the vessel, then to each waypoint; `here` [B, robots] the robots' cell
+        ids; `waypoints` [B, T] the waypoints' cell ids."""
+        return fields[0][:, None].expand(-1, here.shape[1], -1)
 
 
 # Points are [..., 2] (x, y). The helpers split coordinates before broadcasting: a broadcast over
@@ -93,7 +93,10 @@ def closer(attempted: torch.Tensor, pos: torch.Tensor, goal: torch.Tensor) -> to
 
 
 def distance(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
-    return sq_distance(a, b).float().sqrt()
+    # The square root in float64, then float32: correctly rounded, as the fused step's sqrtf is.
+    # ATen's float32 sqrt on the CPU can be one ulp off (sqrt(162) on AVX2), which flips the tour
+    # comparison of Muling.progress where the two tours tie exactly (e.g. 2√2 + 8√2 = √2 + 9√2).
+    return sq_distance(a, b).double().sqrt().float()
 
 
 def same_cell(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:

@@ -44,19 +44,22 @@ class Debris(Scenario):
             self._set(rows, self.drifter(self.openings[rows], generator))
 
     def true_map(self, robot_cell):
+        """`robot_cell` [B] or [B, robots]: with robot_cell_stays_free no wall closes over a robot."""
         if self.cfg.robot_cell_stays_free:
-            return self.walls.scatter(1, robot_cell[:, None], FREE)
+            return self.walls.scatter(1, robot_cell.reshape(self.B, -1), FREE)
         return self.walls.clone()
 
     def progress(self, pos, attempted, action, vessel, entering):
+        """χ per robot: `pos` [B, 2] (one robot) or [B, robots, 2], the rest alike."""
         N = self.cfg.N
-        x, y = pos[:, 0], pos[:, 1]
+        x, y = pos[..., 0], pos[..., 1]
         up_free = (action == 2) & (entering == FREE)  # (1) moves up into a free cell
         j = self.wall_of_row[(y + 1).clamp(max=N)]  # wall right above the robot, -1 if none
-        z = self.openings.gather(1, j.clamp(min=0)[:, None]).squeeze(1)
-        toward_gap = (j >= 0) & ((attempted[:, 0] - z).abs() < (x - z).abs())  # (2)
-        top_row = (y == N - 1) & closer(attempted, pos, vessel)  # (3)
+        z = self.openings.gather(1, j.clamp(min=0).reshape(self.B, -1)).view_as(j)
+        toward_gap = (j >= 0) & ((attempted[..., 0] - z).abs() < (x - z).abs())  # (2)
+        v = vessel.view(self.B, *([1] * (pos.dim() - 2)), 2)
+        top_row = (y == N - 1) & closer(attempted, pos, v)  # (3)
         return up_free | toward_gap | top_row
 
     def stage(self, pos):
-        return pos[:, 1].float() / (self.cfg.N - 1)
+        return pos[..., 1].float() / (self.cfg.N - 1)

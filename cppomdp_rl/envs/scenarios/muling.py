@@ -5,7 +5,7 @@ from __future__ import annotations
 import torch
 
 from ..grid import FREE, TARGET
-from .base import Scenario, closer, distance, same_cell
+from .base import Scenario, closer, distance, same_cell, sq_distance
 
 
 class Muling(Scenario):
@@ -31,8 +31,10 @@ class Muling(Scenario):
             self.targets[rows] = torch.where(self.active[rows][..., None], moved, t)
 
     def visit(self, pos, mask):
-        here = same_cell(self.targets, pos[:, None])
-        self.active = self.active & ~(here & mask[:, None])
+        if pos.dim() == 2:  # one robot: [B, 2], [B]
+            pos, mask = pos[:, None], mask[:, None]
+        here = same_cell(self.targets[:, :, None], pos[:, None])  # [B, T, robots]
+        self.active = self.active & ~(here & mask[:, None]).any(-1)
 
     def remaining(self):
         return self.active.sum(-1)
@@ -46,37 +48,46 @@ class Muling(Scenario):
         return m.scatter_reduce(1, cells, values, reduce="amax")
 
     def progress(self, pos, attempted, action, vessel, entering):
-        t, act = self.targets, self.active
-        n_active = act.sum(-1)
-        nearer = closer(attempted[:, None], pos[:, None], t)  # [B, T]
+        """χ: closer to the next target, or to the vessel once every target is visited. With two
+        targets left the next one is the first of the shorter tour (Appendix B); otherwise, and with
+        more targets, it is the nearest one left (several robots: each robot's χ as if alone on the
+        team's targets)."""
+        if pos.dim() == 2:  # one robot: [B, 2] → a robot axis of 1
+            return self.progress(pos[:, None], attempted[:, None], action[:, None], vessel, entering[:, None])[:, 0]
+        t, act = self.targets[:, None], self.active[:, None]  # [B, 1, T, 2], [B, 1, T]
+        n_active = self.active.sum(-1)[:, None]  # [B, 1]
+        nearer = closer(attempted[:, :, None], pos[:, :, None], t)  # [B, robots, T]
+        d = sq_distance(pos[:, :, None], t).masked_fill(~act, 4 * self.cfg.N**2)
+        nearest = act & (d == d.min(-1, keepdim=True).values)
+        toward_target = (n_active > 0) & (nearer & nearest).any(-1)
         if self.cfg.n_targets == 2:
-            d_robot = distance(pos[:, None], t)  # [B, 2]
-            d_vessel = distance(t, vessel[:, None])  # [B, 2]
+            d_robot = distance(pos[:, :, None], t)  # [B, robots, 2]
+            d_vessel = distance(self.targets, vessel[:, None])[:, None]  # [B, 1, 2]
             # Visiting i first is shorter: ‖x−t_i‖ + ‖t_j−x_v‖ < ‖x−t_j‖ + ‖t_i−x_v‖ (t_i–t_j cancels).
             first = d_robot + d_vessel.flip(-1) < d_robot.flip(-1) + d_vessel
-            two_left = (n_active == 2) & (nearer & first).any(-1)
-        else:
-            two_left = torch.zeros_like(n_active, dtype=torch.bool)
-        one_left = (n_active == 1) & (nearer & act).any(-1)
-        none_left = (n_active == 0) & closer(attempted, pos, vessel)
-        return two_left | one_left | none_left
+            toward_target = torch.where(n_active == 2, (nearer & first).any(-1), toward_target)
+        none_left = (n_active == 0) & closer(attempted, pos, vessel[:, None])
+        return toward_target | none_left
 
     def waypoints(self):
         return self.targets
 
     def plan_field(self, fields, here, waypoints):
-        """The first target of the shorter visiting order while any is left, then the vessel."""
-        B, active = self.B, self.active
-        at = lambda f, cell: f.gather(1, cell[:, None]).squeeze(1)  # noqa: E731
-        first = torch.zeros(B, dtype=torch.long, device=self.device)
-        if active.shape[1] == 2:
-            # tour cost via t0 then t1, and via t1 then t0
-            c01 = at(fields[1], here) + at(fields[2], waypoints[:, 0]) + at(fields[0], waypoints[:, 1])
-            c10 = at(fields[2], here) + at(fields[1], waypoints[:, 1]) + at(fields[0], waypoints[:, 0])
-            first = torch.where(active.all(-1), (c10 < c01).long(), active[:, 1].long())
+        """Per robot: the first target of the shorter visiting order while both are left, else the
+        nearest target left, then the vessel."""
+        B, L, active = self.B, here.shape[1], self.active
         cells = fields.shape[-1]
-        target_field = torch.stack(list(fields[1:]), 1).gather(1, first[:, None, None].expand(B, 1, cells)).squeeze(1)
-        return torch.where(active.any(-1)[:, None], target_field, fields[0])
+        to_goal = fields.permute(1, 0, 2).gather(2, here[:, None].expand(B, fields.shape[0], L))  # [B, 1 + T, L]
+        to_target = to_goal[:, 1:].transpose(1, 2).masked_fill(~active[:, None], torch.iinfo(fields.dtype).max)
+        first = to_target.argmin(-1)  # [B, L]
+        if active.shape[1] == 2:
+            at = lambda f, cell: f.gather(1, cell)  # noqa: E731
+            # tour cost via t0 then t1, and via t1 then t0
+            c01 = to_goal[:, 1] + at(fields[2], waypoints[:, :1]) + at(fields[0], waypoints[:, 1:])
+            c10 = to_goal[:, 2] + at(fields[1], waypoints[:, 1:]) + at(fields[0], waypoints[:, :1])
+            first = torch.where(active.all(-1, keepdim=True), (c10 < c01).long(), active[:, 1:].long())
+        target_field = fields[1:].permute(1, 0, 2).gather(1, first[..., None].expand(B, L, cells))
+        return torch.where(active.any(-1)[:, None, None], target_field, fields[0][:, None])
 
     def stage(self, pos):
         return (~self.active).sum(-1).float() / self.cfg.n_targets

@@ -1,0 +1,9 @@
+# @package _global_
+# DJCC on muling with two robots and four targets (docs/model.md, "Several robots"):
+#   python -m cppomdp_rl +experiment=djcc_muling_2robots
+defaults:
+  - override /strategy: djcc
+  - override /scenario: muling
+env:
+  n_robots: 2
+  n_targets: 4  # any robot may visit any target

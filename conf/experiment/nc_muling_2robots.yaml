@@ -1,0 +1,9 @@
+# @package _global_
+# NC on muling with two robots and four targets (docs/model.md, "Several robots"):
+#   python -m cppomdp_rl +experiment=nc_muling_2robots
+defaults:
+  - override /strategy: nc
+  - override /scenario: muling
+env:
+  n_robots: 2
+  n_targets: 4  # any robot may visit any target

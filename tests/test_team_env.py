@@ -1,0 +1,208 @@
+"""Several robots (envs/team_env.py): with one robot it is the single-robot env, slot for slot, on
+both of that env's step backends; with two, the team's rules (solid robots, docking, broadcast
+deliveries, shared success) on hand-made grids; and what a team config refuses."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+from _pipeline import compose_cfg
+
+from cppomdp_rl.envs import CPPOMDPEnv, EnvConfig, TeamEnv, make_env
+from cppomdp_rl.envs.channels import CHANNELS
+from cppomdp_rl.envs.grid import FREE, TARGET, UNKNOWN
+from cppomdp_rl.envs.scenarios import SCENARIOS
+from cppomdp_rl.planners import BeliefPlanner, OraclePlanner
+
+RIGHT, LEFT, UP, DOWN = 0, 1, 2, 3
+COMPARED = (("robot", "observation"), ("robot", "reward"))
+SHARED = (("sensors", "observation"), ("sensors", "reward"), ("sensors", "comm_slot"), ("episode", "n_step"),
+          ("episode", "success"), ("episode", "return"), ("episode", "transmissions"), ("episode", "collisions"),
+          ("episode", "deliveries"), "done", "terminated", "truncated")
+
+
+def lockstep(cfg: EnvConfig, backend: str, B: int, episodes: int, seed: int = 5) -> list[int]:
+    """Plays the single-robot env (oracle planner, random sensors) and a one-robot TeamEnv on the
+    same actions, asserts every output equal at every slot, and returns the finished N_steps."""
+    single = CPPOMDPEnv(cfg, num_envs=B, seed=seed, backend=backend)
+    team = TeamEnv(cfg, num_envs=B, seed=seed)
+    planner, g = OraclePlanner(single), torch.Generator().manual_seed(seed)
+    a, b = single.reset(), team.reset()
+    n_steps: list[int] = []
+    slot = 0
+    while len(n_steps) < episodes:
+        planner(a)
+        a.set(("sensors", "action"), torch.randint(cfg.sensor_actions, (B, cfg.n_sensors), generator=g))
+        b.set(("robot", "action"), a.get(("robot", "action"))[:, None])
+        b.set(("sensors", "action"), a.get(("sensors", "action")))
+        na, nb = single.step(a).get("next"), team.step(b).get("next")
+        for key in COMPARED:
+            assert torch.equal(na.get(key), nb.get(key)[:, 0]), (key, slot)
+        for key in SHARED:
+            assert torch.equal(na.get(key), nb.get(key)), (key, slot)
+        done = na.get("done").squeeze(-1)
+        n_steps += na.get(("episode", "n_step"))[done].flatten().tolist()
+        if done.any():
+            na.set("_reset", done[:, None])
+            nb.set("_reset", done[:, None])
+            na, nb = single.reset(na), team.reset(nb)
+        a, b, slot = na.exclude("_reset"), nb.exclude("_reset"), slot + 1
+    return n_steps
+
+
+@pytest.mark.parametrize("task", tuple(SCENARIOS))
+@pytest.mark.parametrize("channel", tuple(CHANNELS))
+def test_one_robot_is_the_single_robot_env_slot_for_slot(task, channel):
+    cfg = EnvConfig(task=task, channel=channel, retreat_penalty=True, targets_left_in_obs=True).validate()
+    n_steps = lockstep(cfg, "torch", B=32, episodes=96)
+    assert sum(n < cfg.K for n in n_steps) > len(n_steps) // 2  # the planner succeeds: docking is exercised
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("backend", ("torch", "fused"))
+@pytest.mark.parametrize("task", tuple(SCENARIOS))
+@pytest.mark.parametrize("channel", tuple(CHANNELS))
+def test_one_robot_gives_the_same_n_step_on_10000_episodes(task, channel, backend):
+    cfg = EnvConfig(task=task, channel=channel).validate()
+    assert len(lockstep(cfg, backend, B=500, episodes=10_000)) >= 10_000
+
+
+def team(task="muling", channel="centralized", L=2, **kw) -> tuple[TeamEnv, object]:
+    env = TeamEnv(EnvConfig(task=task, channel=channel, n_robots=L, **kw), num_envs=1, seed=0)
+    return env, env.reset()
+
+
+def place(env, robots, vessel=(6, 11), targets=None, active=None):
+    env.pos = torch.tensor([robots])
+    env.vessel = torch.tensor([vessel])
+    if targets is not None:
+        env.scenario.targets = torch.tensor([targets])
+        env.scenario.active = torch.tensor([active])
+    env.map = env.scenario.true_map(env.grid.cell_id(env.pos))
+    return env._observe()
+
+
+def step(env, td, moves, sensors=None):
+    td.set(("robot", "action"), torch.tensor([moves]))
+    td.set(("sensors", "action"), torch.zeros(1, env.G, dtype=torch.long) if sensors is None else sensors)
+    return env.step(td).get("next")
+
+
+def test_robots_start_on_distinct_cells_of_the_bottom_row():
+    env = TeamEnv(EnvConfig(n_robots=3), num_envs=512, seed=1)
+    env.reset()
+    x = env.pos[..., 0]
+    assert (env.pos[..., 1] == 0).all()
+    assert ((x[:, :, None] == x[:, None, :]).sum((1, 2)) == 3).all()  # no two alike
+
+
+def test_a_robot_cannot_enter_a_teammates_cell_or_one_a_teammate_also_enters():
+    env, _ = team(n_targets=1)
+    td = place(env, [(3, 5), (4, 5)], targets=[(0, 0)], active=[True])
+    out = step(env, td, [RIGHT, DOWN])  # robot 0 into robot 1's cell, which it leaves: still refused
+    assert env.pos[0].tolist() == [[3, 5], [4, 4]]
+    td = place(env, [(3, 5), (5, 5)], targets=[(0, 0)], active=[True])
+    step(env, td, [RIGHT, LEFT])  # both into (4, 5): neither moves
+    assert env.pos[0].tolist() == [[3, 5], [5, 5]]
+    td = place(env, [(5, 11), (7, 11)], vessel=(6, 11), targets=[(0, 0)], active=[False])
+    out = step(env, td, [RIGHT, LEFT])  # the vessel's cell takes both: they dock there together
+    assert env.pos[0].tolist() == [[6, 11], [6, 11]] and bool(out.get("terminated"))
+
+
+def test_the_team_succeeds_when_the_last_robot_docks():
+    env, _ = team(n_targets=1, rho=10.0, sigma=0.5)
+    td = place(env, [(5, 11), (0, 2)], vessel=(6, 11), targets=[(0, 4)], active=[True])
+    out = step(env, td, [RIGHT, UP])  # robot 0 reaches the vessel with a target left: it does not dock
+    assert out.get(("robot", "docked"))[0, :, 0].tolist() == [False, False] and env.scenario.active.all()
+    out = step(env, out, [UP, UP])  # robot 0 waits (off the map); robot 1 visits the last target
+    assert not env.scenario.active.any() and not bool(out.get("done"))
+    assert out.get(("robot", "docked"))[0, :, 0].tolist() == [True, False]  # the robot on the vessel docks
+    out = step(env, out, [DOWN, RIGHT])  # a docked robot's move is ignored, and it earns nothing
+    assert env.pos[0, 0].tolist() == [6, 11] and out.get(("robot", "reward"))[0, 0, 0] == 0
+    env.pos[0, 1] = torch.tensor([7, 11])
+    out = step(env, out, [DOWN, LEFT])
+    assert bool(out.get("terminated")) and out.get(("episode", "n_step")).item() == 4
+    assert out.get(("robot", "reward"))[0, :, 0].tolist() == [10.0, 10.0]  # ρ to every robot
+    assert out.get(("sensors", "reward"))[0, 0, 0] == 20.0  # the team's reward: the robots' sum
+    assert out.get(("episode", "robot_n_step"))[0].tolist() == [2, 4]
+    assert out.get(("episode", "robot_docked"))[0].tolist() == [True, True]
+
+
+def test_every_robot_receives_the_delivered_block_and_keeps_its_own_field_of_view():
+    env, _ = team(n_targets=1)
+    td = place(env, [(0, 0), (11, 0)], targets=[(5, 5)], active=[True])
+    out = step(env, td, [UP, UP], sensors=torch.tensor([[4]]))  # the centre block: cells (4..7, 4..7)
+    belief = out.get(("robot", "observation"))[0, :, 0]  # [L, N, N], row = y
+    assert belief[0, 5, 5] == TARGET and belief[1, 5, 5] == TARGET
+    assert belief[0, 1, 0] == FREE and belief[1, 1, 0] == UNKNOWN  # robot 0's view, not robot 1's
+    team_view = out.get(("sensors", "observation"))[0, 0]
+    assert team_view[0, 1, 0] == FREE and team_view[0, 1, 11] == FREE  # the team's freshest belief
+    assert team_view[2, 1, 0] == 1 and team_view[2, 1, 11] == 2  # robot l's cell holds l + 1
+    positions = out.get(("robot", "observation"))[0, :, 2]
+    assert positions[0, 1, 0] == 1 and positions[0, 1, 11] == 2 and positions[1, 1, 11] == 1
+
+
+@pytest.mark.parametrize("task,n_targets", (("muling", 4), ("debris", 2)))
+def test_the_oracle_planner_brings_a_team_home(task, n_targets):
+    env = TeamEnv(EnvConfig(task=task, channel="oracle", n_robots=2, n_targets=n_targets), num_envs=64, seed=3)
+    planner, td = OraclePlanner(env), env.reset()
+    for _ in range(env.cfg.K):
+        planner(td)
+        td.set(("sensors", "action"), torch.zeros(64, 1, dtype=torch.long))
+        td = env.step(td).get("next")
+    assert env.terminated.float().mean() > 0.9
+
+
+def test_make_env_picks_the_env_of_the_config():
+    assert type(make_env(EnvConfig())) is CPPOMDPEnv
+    assert type(make_env(EnvConfig(n_robots=2))) is TeamEnv
+    with pytest.raises(ValueError, match="env.n_robots=2: CPPOMDPEnv has one robot"):
+        CPPOMDPEnv(EnvConfig(n_robots=2))
+
+
+@pytest.mark.parametrize("kwargs,key", [
+    ({"n_robots": 13}, "env.n_robots=13"),
+    ({"n_robots": 0}, "env.n_robots=0"),
+    ({"n_targets": 9}, "env.n_targets=9"),
+    ({"n_robots": 2, "link": {"model": "erasure", "p": 0.1}}, "env.n_robots=2"),
+])
+def test_a_team_the_model_cannot_hold_is_refused_naming_the_key(kwargs, key):
+    with pytest.raises(ValueError, match=key.replace(".", r"\.")):
+        EnvConfig.from_kwargs(**kwargs)
+
+
+@pytest.mark.parametrize("override,key", [
+    ("env_backend=fused", "env_backend='fused'"),
+    ("robot.prioritized=true", "robot.prioritized=True"),
+    ("robot.n_steps=3", "robot.n_steps=3"),
+    ("learner@robot=pqn", "learner@robot='pqn'"),
+])
+def test_a_team_run_refuses_what_it_does_not_cover_before_any_work(override, key):
+    with pytest.raises(ValueError, match=key):
+        compose_cfg("+experiment=cc_muling_2robots", "budget=smoke", override)
+
+
+def test_the_belief_planner_and_the_fused_step_refuse_a_team():
+    env = TeamEnv(EnvConfig(n_robots=2), num_envs=1)
+    with pytest.raises(ValueError, match="env.n_robots=2"):
+        BeliefPlanner(env)
+    with pytest.raises(ValueError, match="backend='fused'"):
+        TeamEnv(EnvConfig(n_robots=2), backend="fused")
+
+
+def test_a_team_experiment_is_named_for_its_team():
+    cfg = compose_cfg("+experiment=djcc_muling_2robots", "budget=smoke")
+    assert cfg.experiment == "djcc_muling_2robots" and (cfg.env.n_robots, cfg.env.n_targets) == (2, 4)
+    cfg = compose_cfg("+experiment=cc_debris", "env.n_robots=3", "budget=smoke")
+    assert cfg.experiment == "cc_debris_3robots"
+
+
+@pytest.mark.slow
+def test_a_team_trains_and_evaluates_with_per_robot_figures(tmp_path):
+    from cppomdp_rl.training.run import run_experiment
+
+    cfg = compose_cfg("+experiment=cjcc_muling_2robots", "budget=smoke", "progress=false", "figures=false")
+    result = run_experiment(cfg, tmp_path / "run")
+    ev = result["evaluation"]
+    assert len(ev["robot_n_step_p50"]) == 2 and len(ev["robot_docked_rate"]) == 2
+    assert result["oracle_planner"]["success_rate"] > 0.5  # the planner drives the same team

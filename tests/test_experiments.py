@@ -1,4 +1,4 @@
-"""Every experiment of the paper (5 strategies × 2 scenarios) runs end to end on the smoke budget and
+"""Every experiment of the paper (5 strategies × 2 scenarios) and the NC floor runs end to end on the smoke budget and
 writes everything a user is told to look at; one of them through the real command line."""
 
 from __future__ import annotations
@@ -18,7 +18,8 @@ from cppomdp_rl.training.run import load_run_config
 
 pytestmark = pytest.mark.e2e
 
-CHANNEL = {"cjcc": "centralized", "djcc": "distributed", "cc": "centralized", "rc": "centralized", "oc": "oracle"}
+CHANNEL = {"cjcc": "centralized", "djcc": "distributed", "cc": "centralized", "rc": "centralized", "oc": "oracle",
+           "nc": "distributed"}
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
@@ -69,6 +70,8 @@ def check_run(run_dir, experiment: str) -> dict:
         if CHANNEL[strategy] == "centralized":  # one block per communication slot, never a collision
             assert ev["transmissions_per_comm_slot"] == 1.0 and ev["collisions_per_comm_slot"] == 0.0
         elif CHANNEL[strategy] == "oracle":
+            assert ev["transmissions_per_comm_slot"] == 0.0 and ev["collisions_per_comm_slot"] == 0.0
+        elif strategy == "nc":  # every buoy silent: nothing sent, nothing delivered
             assert ev["transmissions_per_comm_slot"] == 0.0 and ev["collisions_per_comm_slot"] == 0.0
         else:
             assert 0 <= ev["transmissions_per_comm_slot"] <= cfg.env.G

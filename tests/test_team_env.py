@@ -206,3 +206,32 @@ def test_a_team_trains_and_evaluates_with_per_robot_figures(tmp_path):
     ev = result["evaluation"]
     assert len(ev["robot_n_step_p50"]) == 2 and len(ev["robot_docked_rate"]) == 2
     assert result["oracle_planner"]["success_rate"] > 0.5  # the planner drives the same team
+
+
+@pytest.mark.parametrize("mixer", ("vdn", "qmix"))
+def test_a_team_of_robots_mixes_its_values_on_the_summed_reward(mixer):
+    from tensordict.nn import TensorDictSequential
+    from torchrl.collectors import Collector
+
+    from cppomdp_rl.learners import make_learner
+    from cppomdp_rl.learners.dqn import DQNConfig
+    from cppomdp_rl.senders import make_sender
+
+    env_cfg = EnvConfig(n_robots=2, n_targets=4).validate()
+    learner = make_learner("robot", DQNConfig(network="mlp", learner=mixer, batch_size=16, warmup=16), env_cfg)
+    env = TeamEnv(env_cfg, num_envs=4, seed=0)
+    policy = TensorDictSequential(learner.explore, make_sender("closest", env_cfg))
+    batch = next(iter(Collector(env, policy, frames_per_batch=32, total_frames=32)))
+    out = learner.transitions(batch)
+    robots = batch.get(("next", "robot", "reward")).sum(-2).reshape(-1, 1)
+    assert torch.equal(out.get(("next", "team", "reward")), robots)  # the team's reward: the robots' sum
+    learner.add(batch)
+    before = [p.clone() for p in learner._value_params()]
+    assert learner.update() is not None
+    assert any(not torch.equal(a, b) for a, b in zip(before, learner._value_params()))  # networks and mixer move
+    td = learner.loss.mixer_network(out[:3].select(("robot", "observation")).set(
+        ("robot", "chosen_action_value"), torch.tensor([[[1.0], [2.0]], [[0.0], [-1.0]], [[3.0], [3.0]]])))
+    if mixer == "vdn":
+        assert torch.equal(td.get(("team", "chosen_action_value")), torch.tensor([[3.0], [-1.0], [6.0]]))
+    with pytest.raises(ValueError, match="robot.learner='vdn'"):
+        compose_cfg("+experiment=cc_muling", "budget=smoke", "robot.learner=vdn")

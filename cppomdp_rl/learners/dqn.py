@@ -57,8 +57,9 @@ class DQNConfig(LearnerConfig):
     max_grad_norm: float = 10.0
     reset_between_rounds: bool = False  # the paper's curves reset the networks every round
     clear_buffer_each_phase: bool = True  # the other group changed: old transitions are stale
-    # Sensors only (learners/mixers.py, envs/sensor_decision_env.py): "independent" (the paper: one
-    # DQN per buoy), or a joint value mixed from the buoys' ("vdn", "qmix") fitted to the team reward.
+    # learners/mixers.py: "independent" (the paper: one DQN per buoy), or a joint value mixed from the
+    # agents' ("vdn", "qmix") fitted to the team reward; the buoys' (envs/sensor_decision_env.py), or a
+    # team of robots' (env.n_robots > 1: the robots' summed reward).
     learner: str = "independent"
     credit: str = "window"  # an independent buoy's reward: "window" (SPEC) or "difference"
     mixing_embed_dim: int = 32  # qmix: the mixer's hidden width
@@ -100,18 +101,19 @@ class DQNConfig(LearnerConfig):
         need(self.width >= 1, "width", ">= 1")
         need(finite_in(self.lr, 0, 1, open_lo=True), "lr", "finite, in (0, 1]")
         need(isinstance(self.n_steps, int) and self.n_steps >= 1, "n_steps", "an integer >= 1")
+        # Mixing: the buoys, or a team of robots (env.n_robots > 1, checked with the env: config/schema.py).
+        need(self.learner in LEARNERS, "learner", f"one of {LEARNERS}")
+        if self.learner != "independent":
+            need(not self.double_dqn, "double_dqn",
+                 f"False with learner={self.learner!r} (QMixerLoss bootstraps from the target's greedy actions)")
         if name == "sensors":  # a buoy's step already spans K_p slots; its reward is per buoy
             need(self.n_steps == 1, "n_steps", "1 for the sensors")
-            need(self.learner in LEARNERS, "learner", f"one of {LEARNERS}")
             need(self.credit in CREDITS, "credit", f"one of {CREDITS}")
             if self.learner != "independent":
                 need(self.credit == "window", "credit",
                      f"'window' with learner={self.learner!r} (a mixing learner learns from the team reward)")
-                need(not self.double_dqn, "double_dqn",
-                     f"False with learner={self.learner!r} (QMixerLoss bootstraps from the target's greedy actions)")
-        else:  # one agent: nothing to mix or to credit
-            need(self.learner == "independent", "learner", "'independent' for the robot (one agent)")
-            need(self.credit == "window", "credit", "'window' for the robot (one agent)")
+        else:  # a robot's reward is its own: nothing to credit
+            need(self.credit == "window", "credit", "'window' for the robot")
         need(self.mixing_embed_dim >= 1, "mixing_embed_dim", ">= 1")
         need(finite_in(self.priority_alpha, 0, 1), "priority_alpha", "in [0, 1]")
         need(finite_in(self.priority_beta, 0, 1), "priority_beta", "in [0, 1]")
@@ -221,6 +223,9 @@ class DQNLearner:
             n_actions, self.shape = env_cfg.sensor_actions, (env_cfg.n_sensors,)
         self.n_actions = n_actions
         cfg.validate(group, n_actions)
+        if cfg.learner != "independent" and not self.shape:
+            raise ValueError(f"{group}.learner={cfg.learner!r} is invalid: one robot has nothing to mix "
+                             "(env.n_robots > 1, or 'independent')")
         probs = cfg.explore_probs
         self.spec = (Categorical(n_actions, shape=self.shape, device=self.device) if probs is None
                      else WeightedCategorical(probs, shape=self.shape, device=self.device))
@@ -270,8 +275,9 @@ class DQNLearner:
 
     @property
     def mixes(self) -> bool:
-        """The sensor group with a mixed joint value (`sensors.learner=vdn|qmix`, learners/mixers.py)."""
-        return self.group == "sensors" and self.cfg.learner != "independent"
+        """A group with a mixed joint value (`sensors.learner=vdn|qmix`, or `robot.learner` for a team
+        of robots; learners/mixers.py)."""
+        return self.cfg.learner != "independent"
 
     def _make_loss(self):
         """TorchRL's DQNLoss on the group's own reward, with a TD(0) estimator and a target network
@@ -347,12 +353,15 @@ class DQNLearner:
         k = self.keys
         g = self.group
         who = self._learns_from()
+        reward = batch.get(("next", who, "reward"), None)
+        if reward is None:  # a team of robots: the team's reward is the robots' sum
+            reward = batch.get(("next", g, "reward")).sum(-2)
         out = TensorDict(
             {
                 k["observation"]: batch.get(k["observation"]),
                 k["action"]: batch.get(k["action"]),
                 ("next", g, "observation"): batch.get(("next", g, "observation")),
-                ("next", who, "reward"): batch.get(("next", who, "reward")),
+                ("next", who, "reward"): reward,
             },
             batch_size=batch.batch_size,
         )

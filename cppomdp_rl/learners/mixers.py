@@ -1,4 +1,6 @@
-"""Centralised training of the sensor group: VDN and QMIX from TorchRL's mixers and QMixerLoss.
+"""Centralised training of the sensor group (or of a team of robots, `robot.learner` with
+env.n_robots > 1, the same way on the robots' summed reward): VDN and QMIX from TorchRL's mixers
+and QMixerLoss.
 
 Each buoy keeps its own Q-network and acts on its own observation (decentralised execution: the
 greedy policy is the same `SensorQNet` + `QValueModule` as the independent learner's, and a
@@ -46,16 +48,31 @@ class WithTeamState(nn.Module):
         return self.mixer(chosen_action_value, (state.float() * self.scale).flatten(-3))
 
 
-def mixer_network(kind: str, n_agents: int, aoi_max: int, N: int, embed_dim: int, device) -> TensorDictModule:
-    """The mixer as a TensorDictModule: the buoys' chosen Q-values → ("team", "chosen_action_value")."""
-    local, out = ("sensors", "chosen_action_value"), [("team", "chosen_action_value")]
+class WithRobotsState(nn.Module):
+    """QMIX's mixer for a team of robots: the state is every robot's observation, [*, L, 4, N, N]
+    uint8 → [*, L·4·N·N] in [0, 1] (what no robot sees alone: its teammates' beliefs)."""
+
+    def __init__(self, mixer: QMixer, aoi_max: int):
+        super().__init__()
+        self.mixer = mixer
+        self.register_buffer("scale", torch.tensor(channel_scales(4, aoi_max))[:, None, None])
+
+    def forward(self, chosen_action_value: torch.Tensor, obs: torch.Tensor) -> torch.Tensor:
+        return self.mixer(chosen_action_value, (obs.float() * self.scale).flatten(-4))
+
+
+def mixer_network(kind: str, n_agents: int, aoi_max: int, N: int, embed_dim: int, device,
+                  group: str = "sensors") -> TensorDictModule:
+    """The mixer as a TensorDictModule: the group's chosen Q-values → ("team", "chosen_action_value")."""
+    local, out = (group, "chosen_action_value"), [("team", "chosen_action_value")]
     if kind == "vdn":
         return TensorDictModule(VDNMixer(n_agents=n_agents, device=device), in_keys=[local], out_keys=out)
     if kind == "qmix":
-        mixer = QMixer(state_shape=(5 * N * N,), mixing_embed_dim=embed_dim, n_agents=n_agents, device=device)
-        return TensorDictModule(WithTeamState(mixer, aoi_max).to(device), in_keys=[local, ("sensors", "observation")],
+        state, wrap = ((5 * N * N,), WithTeamState) if group == "sensors" else ((n_agents * 4 * N * N,), WithRobotsState)
+        mixer = QMixer(state_shape=state, mixing_embed_dim=embed_dim, n_agents=n_agents, device=device)
+        return TensorDictModule(wrap(mixer, aoi_max).to(device), in_keys=[local, (group, "observation")],
                                 out_keys=out)
-    raise ValueError(f"sensors.learner={kind!r} has no mixer: choose one of {MIXERS}")
+    raise ValueError(f"{group}.learner={kind!r} has no mixer: choose one of {MIXERS}")
 
 
 def mixing_loss(greedy, cfg, keys: dict, env_cfg, device) -> QMixerLoss:
@@ -64,7 +81,9 @@ def mixing_loss(greedy, cfg, keys: dict, env_cfg, device) -> QMixerLoss:
     it learns from differ from the independent learner's (learners/dqn.py): exploration, target
     updates, the optimizer (over the buoys' networks and the mixer together), the replay buffer and
     the checkpoint state are the same."""
-    mixer = mixer_network(cfg.learner, env_cfg.n_sensors, env_cfg.aoi_max, env_cfg.N, cfg.mixing_embed_dim, device)
+    group = keys["observation"][0]
+    n_agents = env_cfg.n_sensors if group == "sensors" else env_cfg.n_robots
+    mixer = mixer_network(cfg.learner, n_agents, env_cfg.aoi_max, env_cfg.N, cfg.mixing_embed_dim, device, group)
     loss = QMixerLoss(greedy, mixer, action_space="categorical", delay_value=True, loss_function=cfg.loss_function)
     loss.set_keys(action_value=keys["action_value"], action=keys["action"], local_value=keys["chosen_action_value"],
                   global_value=("team", "chosen_action_value"), reward=("team", "reward"),
@@ -78,4 +97,4 @@ def mixing_params(loss: QMixerLoss) -> list[torch.Tensor]:
     return [*loss.local_value_network_params.values(True, True), *loss.mixer_network_params.values(True, True)]
 
 
-__all__ = ["MIXERS", "WithTeamState", "mixer_network", "mixing_loss", "mixing_params"]
+__all__ = ["MIXERS", "WithRobotsState", "WithTeamState", "mixer_network", "mixing_loss", "mixing_params"]

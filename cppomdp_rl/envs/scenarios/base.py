@@ -43,17 +43,21 @@ class Scenario(abc.ABC):
 
     @abc.abstractmethod
     def true_map(self, robot_cell: torch.Tensor) -> torch.Tensor:
-        """The true map M [B, N*N] (uint8 cell codes, flat cell ids) for the current task state."""
+        """The true map M [B, N*N] (uint8 cell codes, flat cell ids) for the current task state;
+        `robot_cell` [B] (a team's: [B, L]) are the robots' cell ids."""
 
     @abc.abstractmethod
     def progress(self, pos, attempted, action, vessel, entering) -> torch.Tensor:
         """χ(s(k), a(k)) [B] bool from the state at slot k and the attempted move.
 
-        `entering` [B] is M_k at the attempted cell (UNKNOWN where the move leaves the map).
+        `entering` [B] is M_k at the attempted cell (UNKNOWN where the move leaves the map). With a
+        team (TeamEnv) `pos`, `attempted` [B, L, 2] and `action`, `entering` [B, L] give χ [B, L]:
+        each robot's own, on the team's task state.
         """
 
     def visit(self, pos: torch.Tensor, mask: torch.Tensor) -> None:
-        """Marks as visited the targets that share the robot's cell (rows where `mask`)."""
+        """Marks as visited the targets that share the robot's cell (rows where `mask`); a team's
+        `pos` [B, L, 2] and `mask` [B, L]: any of its robots."""
 
     def remaining(self) -> torch.Tensor:
         """[B] long: targets still to visit (0 for a task without targets)."""

@@ -143,7 +143,8 @@ def test_reset_draws_uniform_starts():
     (dict(K=300), "K"),
     (dict(v_l=-1.0), "v_l"),
     (dict(rho=0.0), "rho"),
-    (dict(n_targets=3), "n_targets"),
+    (dict(n_targets=9), "n_targets"),
+    (dict(n_robots=13), "n_robots"),
 ])
 def test_config_errors_name_the_key(kwargs, key):
     with pytest.raises(ValueError, match=rf"\benv\.{key}="):

@@ -64,7 +64,7 @@ def test_one_robot_is_the_single_robot_env_slot_for_slot(task, channel):
 @pytest.mark.parametrize("channel", tuple(CHANNELS))
 def test_one_robot_gives_the_same_n_step_on_10000_episodes(task, channel, backend):
     cfg = EnvConfig(task=task, channel=channel).validate()
-    assert len(lockstep(cfg, backend, B=500, episodes=10_000)) >= 10_000
+    assert len(lockstep(cfg, backend, B=1000, episodes=10_000)) >= 10_000
 
 
 def team(task="muling", channel="centralized", L=2, **kw) -> tuple[TeamEnv, object]:

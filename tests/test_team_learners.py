@@ -88,8 +88,10 @@ def test_vdn_loss_is_the_team_td_error():
 
 
 def test_mixing_keys_are_checked():
+    with pytest.raises(ValueError, match="robot.learner='vdn' is invalid: one robot has nothing to mix"):
+        make_learner("robot", DQNConfig(learner="vdn"), EnvConfig())  # a team of robots may (test_team_env.py)
     with pytest.raises(ValueError, match="robot.learner"):
-        DQNConfig(learner="vdn").validate("robot")
+        DQNConfig(learner="coma").validate("robot")
     with pytest.raises(ValueError, match="sensors.learner"):
         DQNConfig(learner="coma").validate("sensors")
     with pytest.raises(ValueError, match="sensors.credit"):

@@ -139,13 +139,17 @@ def record(env_cfg: EnvConfig, robot, sender, episodes: int, seed: int, device: 
 
 
 # ---------------------------------------------------------------------------- drawing
+TEAM_TAB10 = (0, 3, 6, 9, 7, 8)  # tab10's blue, red, pink, cyan, grey, olive: none a map colour
+
+
 def robot_colour(i: int, n: int) -> tuple[float, float, float]:
-    """The one robot in the robot colour; several in matplotlib's qualitative cycle (tab10)."""
+    """The one robot in the robot colour; several in colours of matplotlib's tab10 that no cell uses
+    (its orange, green, brown and purple are the target's, the vessel's, a wall's, a delivery's)."""
     if n == 1:
         return COLOURS["robot"]
     import matplotlib
 
-    return tuple(matplotlib.colormaps["tab10"](i % 10)[:3])
+    return tuple(matplotlib.colormaps["tab10"](TEAM_TAB10[i % len(TEAM_TAB10)])[:3])
 
 
 def _rgb(name: str) -> np.ndarray:

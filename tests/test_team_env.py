@@ -235,3 +235,27 @@ def test_a_team_of_robots_mixes_its_values_on_the_summed_reward(mixer):
         assert torch.equal(td.get(("team", "chosen_action_value")), torch.tensor([[3.0], [-1.0], [6.0]]))
     with pytest.raises(ValueError, match="robot.learner='vdn'"):
         compose_cfg("+experiment=cc_muling", "budget=smoke", "robot.learner=vdn")
+
+
+@pytest.mark.parametrize("network", ("tiled", "mlp"))
+def test_a_team_network_is_shared_shared_with_an_id_or_one_per_robot(network):
+    from cppomdp_rl.learners import greedy_policy
+    from cppomdp_rl.learners.dqn import DQNConfig
+
+    env_cfg = EnvConfig(n_robots=2, n_targets=4).validate()
+    obs = TeamEnv(env_cfg, num_envs=3, seed=0).reset().get(("robot", "observation"))
+    same = obs[:, :1].expand(-1, 2, -1, -1, -1).contiguous()  # both robots see robot 0's observation
+    q = {}
+    for kind in ("shared", "shared_id", "independent"):
+        torch.manual_seed(0)
+        net = greedy_policy("robot", DQNConfig(network=network, width=8, team_network=kind), env_cfg)[0].module
+        q[kind] = net(same)
+        assert q[kind].shape == (3, 2, 4)
+        n = sum(p.numel() for p in net.parameters())
+        q[kind + "_params"] = n
+    assert torch.equal(q["shared"][:, 0], q["shared"][:, 1])  # one network: the same view, the same values
+    assert not torch.allclose(q["shared_id"][:, 0], q["shared_id"][:, 1])  # the id tells them apart
+    assert not torch.allclose(q["independent"][:, 0], q["independent"][:, 1])  # two networks
+    assert q["independent_params"] > 1.9 * q["shared_params"]
+    with pytest.raises(ValueError, match="robot.team_network='independent'"):
+        compose_cfg("+experiment=cc_muling", "budget=smoke", "robot.team_network=independent")

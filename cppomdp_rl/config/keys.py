@@ -30,7 +30,8 @@ CONTEXT_SECTIONS = ("study",)
 LATER_DEFAULTS = {f"{g}.{k}": v for g in ("robot", "sensors")
                   for k, v in (("learner", "independent"), ("credit", "window"), ("mixing_embed_dim", 32),
                                ("demo_planner", None), ("demo_episodes", 1_000), ("demo_share", 0.25),
-                               ("demo_margin", 0.8), ("demo_weight", 1.0), ("demo_pretrain_steps", 0))}
+                               ("demo_margin", 0.8), ("demo_weight", 1.0), ("demo_pretrain_steps", 0),
+                               ("team_network", "shared"))}
 LATER_DEFAULTS["compile"] = False
 LATER_DEFAULTS["budget.curve_n_test"] = 0
 LATER_DEFAULTS["env.n_robots"] = 1

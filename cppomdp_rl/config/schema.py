@@ -183,6 +183,8 @@ def validate(cfg: TrainConfig) -> TrainConfig:
              f"{default!r} with strategy.name={s.name!r}, whose sensors do not learn")
     need(cfg.env.n_robots > 1 or cfg.robot.learner == "independent", "robot.learner", cfg.robot.learner,
          "'independent' with one robot (a mixer needs a team: env.n_robots > 1)")
+    need(cfg.env.n_robots > 1 or cfg.robot.team_network == "shared", "robot.team_network", cfg.robot.team_network,
+         "'shared' with one robot (a network per robot needs a team: env.n_robots > 1)")
     if cfg.env.n_robots > 1:  # what the team env and the robot group's shared network do not (yet) cover
         need(cfg.env_backend != "fused", "env_backend", cfg.env_backend,
              "'auto' or 'torch' with env.n_robots > 1 (several robots run on the tensor step)")

@@ -26,10 +26,11 @@ from ..envs.config import EnvConfig
 from ..envs.sensor_decision_env import CREDITS
 from .base import LearnerConfig
 from .mixers import mixing_loss, mixing_params
-from .networks import ARCHITECTURES, PRECISIONS, SensorQNet, robot_qnet
+from .networks import ARCHITECTURES, PRECISIONS, ROBOT_ONLY, SensorQNet, robot_qnet
 
 GROUPS = ("robot", "sensors")
 LEARNERS = ("independent", "vdn", "qmix")
+TEAM_NETWORKS = ("shared", "shared_id", "independent")
 
 
 @dataclass
@@ -38,6 +39,10 @@ class DQNConfig(LearnerConfig):
     network: str = "tiled"  # "tiled" (Table I, every cell seen), "table1" (SPEC, literal), "text"
     width: int = 64  # conv channels (Table I: 64); 32 trains ~2.7x faster on a CPU
     share_params: bool = False  # sensors only: one network for all buoys, with an agent-id input
+    # A team of robots (env.n_robots > 1): "shared" (one network; a robot tells itself from its
+    # teammates by its observation), "shared_id" (one network with a one-hot robot id), "independent"
+    # (a network per robot, evaluated in one call).
+    team_network: str = "shared"
     lr: float = 1e-3  # Table II's ζ = 1e-5 does not move in 10^4-10^5 steps (docs/fidelity.md)
     gamma: float = 0.95  # Table II's λ; for the sensors, per decision (K_p slots)
     n_steps: int = 1  # robot only: n-step TD targets (1 = the paper's one-step DQN)
@@ -114,6 +119,12 @@ class DQNConfig(LearnerConfig):
                      f"'window' with learner={self.learner!r} (a mixing learner learns from the team reward)")
         else:  # a robot's reward is its own: nothing to credit
             need(self.credit == "window", "credit", "'window' for the robot")
+        need(self.team_network in TEAM_NETWORKS, "team_network", f"one of {TEAM_NETWORKS}")
+        if self.team_network != "shared":
+            need(name == "robot", "team_network", "'shared' for the sensors (share_params is theirs)")
+            need(not (self.dueling or self.layer_norm), "team_network",
+                 "'shared' with dueling or layer_norm (the per-robot networks have the plain head)")
+            need(self.network not in ROBOT_ONLY, "team_network", f"'shared' with network={self.network!r}")
         need(self.mixing_embed_dim >= 1, "mixing_embed_dim", ">= 1")
         need(finite_in(self.priority_alpha, 0, 1), "priority_alpha", "in [0, 1]")
         need(finite_in(self.priority_beta, 0, 1), "priority_beta", "in [0, 1]")
@@ -187,7 +198,10 @@ def greedy_policy(group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.
                   precision: str = "fp32") -> TensorDictSequential:
     """The group's Q-network and greedy `QValueModule`, and nothing else: what evaluating a
     trained policy needs (no optimizer, no replay buffer, no target network)."""
-    if group == "robot":
+    if group == "robot" and env_cfg.n_robots > 1 and cfg.team_network != "shared":  # a network per robot
+        net = SensorQNet(cfg.network, env_cfg.n_robots, 4, env_cfg.aoi_max, share_params=cfg.team_network == "shared_id",
+                         N=env_cfg.N, block=env_cfg.block, width=cfg.width, channels=4)
+    elif group == "robot":
         net = robot_qnet(cfg.network, 4, env_cfg.aoi_max, N=env_cfg.N, block=env_cfg.block, width=cfg.width,
                          dueling=cfg.dueling, layer_norm=cfg.layer_norm)
     else:
@@ -223,6 +237,9 @@ class DQNLearner:
             n_actions, self.shape = env_cfg.sensor_actions, (env_cfg.n_sensors,)
         self.n_actions = n_actions
         cfg.validate(group, n_actions)
+        if cfg.team_network != "shared" and not self.shape:
+            raise ValueError(f"{group}.team_network={cfg.team_network!r} is invalid: one robot has one network "
+                             "(env.n_robots > 1, or 'shared')")
         if cfg.learner != "independent" and not self.shape:
             raise ValueError(f"{group}.learner={cfg.learner!r} is invalid: one robot has nothing to mix "
                              "(env.n_robots > 1, or 'independent')")

@@ -235,7 +235,8 @@ def robot_qnet(arch: str, n_actions: int, aoi_max: int, N: int = 12, block: int 
 
 
 class SensorQNet(Precision, nn.Module):
-    """[*, G, 5, N, N] uint8 → [*, G, n_actions]: one network per sensor, evaluated in one call.
+    """[*, G, C, N, N] uint8 → [*, G, n_actions]: one network per agent, evaluated in one call; the
+    buoys (C = 5), or a team's robots (C = 4, `robot.team_network`).
 
     TorchRL's multi-agent nets vmap over the G agents' stacked parameters (share_params=False), so
     the nine buoys of DJCC run as one batched forward. With share_params=True they share weights
@@ -243,24 +244,24 @@ class SensorQNet(Precision, nn.Module):
     """
 
     def __init__(self, arch: str, n_agents: int, n_actions: int, aoi_max: int, share_params: bool = False,
-                 N: int = 12, block: int = 4, width: int = 64):
+                 N: int = 12, block: int = 4, width: int = 64, channels: int = 5):
         super().__init__()
         if arch in ROBOT_ONLY:
             raise ValueError(f"sensors.network={arch!r} is for the robot only: choose one of "
                              f"{tuple(a for a in ARCHITECTURES if a not in ROBOT_ONLY)}")
         self.share_params, self.n_agents = share_params, n_agents
-        self.scale = ObsScale(channel_scales(5, aoi_max))
+        self.scale = ObsScale(channel_scales(channels, aoi_max))
         extra = n_agents if share_params else 0
         if arch == "mlp":
             self.conv = nn.Flatten(-3)
-            self.head = MultiAgentMLP(n_agent_inputs=5 * N * N + extra, n_agent_outputs=n_actions, n_agents=n_agents,
+            self.head = MultiAgentMLP(n_agent_inputs=channels * N * N + extra, n_agent_outputs=n_actions, n_agents=n_agents,
                                       centralized=False, share_params=share_params, depth=len(MLP_CELLS),
                                       num_cells=MLP_CELLS, activation_class=nn.ReLU)
             return
-        conv, flat = _conv_kwargs(arch, 5, N, block, width)
+        conv, flat = _conv_kwargs(arch, channels, N, block, width)
         conv.pop("in_features")
         self.conv = GroupedMultiAgentConvNet(n_agents=n_agents, centralized=False, share_params=share_params,
-                                             in_features=5, **conv)
+                                             in_features=channels, **conv)
         self.head = MultiAgentMLP(n_agent_inputs=flat + extra, n_agent_outputs=n_actions, n_agents=n_agents,
                                   centralized=False, share_params=share_params, depth=len(_head_cells(arch)),
                                   num_cells=_head_cells(arch) or 1, activation_class=nn.ReLU)

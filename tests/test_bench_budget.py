@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from cppomdp_rl.bench.training import budget_config, main
-from cppomdp_rl.config import STRATEGIES
+from cppomdp_rl.config.strategies import PAPER_STRATEGIES
 from cppomdp_rl.training.rounds import schedule
 
 
@@ -51,7 +51,7 @@ def test_committed_paper_bench_is_the_paper_budget_and_matches_docs():
     root = Path(__file__).resolve().parents[1]
     r = json.loads((root / "experiments/bench/training_paper.json").read_text())
     paper = budget_config("paper", "cjcc", "muling", "fp32")
-    assert r["budget"] == "paper" and r["machine"] and set(r["projected_run_minutes"]) == set(STRATEGIES)
+    assert r["budget"] == "paper" and r["machine"] and set(r["projected_run_minutes"]) == set(PAPER_STRATEGIES)
     doc = (root / "docs/performance.md").read_text()
     for row in r["rows"]:
         upb = paper.robot.updates_per_batch if row["group"] == "robot" else paper.sensors.updates_per_batch

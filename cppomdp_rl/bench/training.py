@@ -25,7 +25,8 @@ from torch.utils._python_dispatch import TorchDispatchMode
 from torch.utils.flop_counter import flop_registry
 from torchrl.collectors import Collector
 
-from ..config import STRATEGIES, BudgetConfig
+from ..config import BudgetConfig
+from ..config.strategies import PAPER_STRATEGIES
 from ..envs import CPPOMDPEnv, EnvConfig, fused
 from ..envs.channels import CHANNELS
 from ..envs.sensor_decision_env import SensorDecisionEnv
@@ -267,7 +268,7 @@ def budget_rows(budget: str, task: str, batches: int, every: int, backend: str, 
     from ..training.rounds import schedule
 
     projected = {}
-    for strategy in STRATEGIES:
+    for strategy in PAPER_STRATEGIES:  # Table II's settings
         cfg = budget_config(budget, strategy, task, precision)
         b = cfg.budget
         sensor_type = "DJCC sensor phase" if CHANNELS[cfg.env.channel].collides else "CJCC sensor phase"

@@ -67,6 +67,9 @@ STRATEGIES: dict[str, Strategy] = {s.name: s for s in (
 )}
 
 
+PAPER_STRATEGIES = ("cjcc", "djcc", "cc", "rc", "oc")  # the paper's five (NC is this project's floor)
+
+
 def robots_suffix(n_robots) -> str:
     """What a team adds to the run's name (conf/config.yaml's ${robots_suffix:...}): cc_muling_2robots."""
     return "" if int(n_robots) == 1 else f"_{int(n_robots)}robots"
@@ -89,4 +92,4 @@ def strategy_of(cfg) -> Strategy:
     return STRATEGIES[name]
 
 
-__all__ = ["Strategy", "STRATEGIES", "robots_suffix", "strategy_fact", "strategy_of"]
+__all__ = ["PAPER_STRATEGIES", "Strategy", "STRATEGIES", "robots_suffix", "strategy_fact", "strategy_of"]

@@ -233,12 +233,11 @@ class TeamEnv(EnvBase):
 
         # 3. The channel, then each robot's own sensing; the grids already done keep their maps.
         d = self.channel.deliver(sensor_action, comm)
-        belief, aoi = self.belief.clone(), self.aoi.clone()
+        frozen = (~live).nonzero().squeeze(-1)  # rare under a collector: done grids reset at once
+        kept = self.belief[frozen], self.aoi[frozen]  # copies of those grids' maps only
         torch.clamp(self.aoi, max=cfg.aoi_max - 1, out=self.aoi).add_(1)
         self._sense(d.cells)
-        frozen = ~live
-        self.belief = torch.where(frozen[:, None, None], belief, self.belief)
-        self.aoi = torch.where(frozen[:, None, None], aoi, self.aoi)
+        self.belief[frozen], self.aoi[frozen] = kept
 
         # 4. Sensor reward shares and episode counters.
         sensor_reward = close_slot(self, d, comm, live, reward.sum(-1), success)

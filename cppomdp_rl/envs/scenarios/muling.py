@@ -78,14 +78,15 @@ class Muling(Scenario):
         B, L, active = self.B, here.shape[1], self.active
         cells = fields.shape[-1]
         to_goal = fields.permute(1, 0, 2).gather(2, here[:, None].expand(B, fields.shape[0], L))  # [B, 1 + T, L]
-        to_target = to_goal[:, 1:].transpose(1, 2).masked_fill(~active[:, None], torch.iinfo(fields.dtype).max)
-        first = to_target.argmin(-1)  # [B, L]
         if active.shape[1] == 2:
             at = lambda f, cell: f.gather(1, cell)  # noqa: E731
             # tour cost via t0 then t1, and via t1 then t0
             c01 = to_goal[:, 1] + at(fields[2], waypoints[:, :1]) + at(fields[0], waypoints[:, 1:])
             c10 = to_goal[:, 2] + at(fields[1], waypoints[:, 1:]) + at(fields[0], waypoints[:, :1])
             first = torch.where(active.all(-1, keepdim=True), (c10 < c01).long(), active[:, 1:].long())
+        else:
+            to_target = to_goal[:, 1:].transpose(1, 2).masked_fill(~active[:, None], torch.iinfo(fields.dtype).max)
+            first = to_target.argmin(-1)  # [B, L]
         target_field = fields[1:].permute(1, 0, 2).gather(1, first[..., None].expand(B, L, cells))
         return torch.where(active.any(-1)[:, None, None], target_field, fields[0][:, None])
 

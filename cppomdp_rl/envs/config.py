@@ -10,6 +10,7 @@ from dataclasses import dataclass, field, fields
 
 from .channels import CHANNELS
 from .channels.link import LinkConfig
+from .channels.robot_senders import ROBOT_SENDING
 from .checks import finite_in
 from .grid import drift_cdf
 from .scenarios import SCENARIOS
@@ -47,6 +48,11 @@ class EnvConfig:
     # Robots on the grid (docs/model.md, "Several robots"): 1 is the paper's setting (CPPOMDPEnv);
     # more run in TeamEnv (envs/team_env.py), which shares the scenarios and channels.
     n_robots: int = 1
+    # Robots that also send their own view on the collision channel (channels/robot_senders.py):
+    # "never" (the paper's robot), "aloha" (each with probability robot_send_p per communication
+    # slot) or "learned" (the robot's action carries a send bit: 8 actions). Teams only.
+    robots_send: str = "never"
+    robot_send_p: float = 0.5
     drift_power: float = 2.0  # P(z') ∝ (N - |z' - z|)^drift_power for openings and targets
     aoi_cap: int = 0  # AoI value that stands for "never seen"; 0 means K
     robot_cell_stays_free: bool = True  # a moving wall never closes over the robot's own cell
@@ -67,6 +73,10 @@ class EnvConfig:
     @property
     def sensor_actions(self) -> int:
         return CHANNELS[self.channel].actions(self)
+
+    @property
+    def robot_actions(self) -> int:
+        return 8 if self.robots_send == "learned" else 4  # a move, and with "learned" a send bit
 
     @property
     def aoi_max(self) -> int:
@@ -122,4 +132,11 @@ class EnvConfig:
         self.link.validate(not CHANNELS[self.channel].whole_map, self.K)
         need(self.n_robots == 1 or not self.link.active, "n_robots",
              "1 under a lossy or delayed env.link (several robots have the ideal link only)")
+        need(self.robots_send in ROBOT_SENDING, "robots_send", f"one of {ROBOT_SENDING}")
+        if self.robots_send != "never":
+            need(self.n_robots > 1, "robots_send", "'never' with one robot (robots send to a team: env.n_robots > 1)")
+            need(CHANNELS[self.channel].collides, "robots_send",
+                 "'never' on a channel without collisions (robots share the buoys' collision channel: "
+                 "env.channel='distributed', as in DJCC and NC)")
+        need(finite_in(self.robot_send_p, 0, 1), "robot_send_p", "finite, in [0, 1]")
         return self

@@ -20,7 +20,7 @@ def close_slot(env, d: Delivery, comm: torch.Tensor, live: torch.Tensor, reward:
     sensor_reward = sensor_reward - cfg.eta * (d.collided & comm[:, None]).float()
     env.ep_return = env.ep_return + reward
     env.ep_tx = env.ep_tx + d.transmissions * comm
-    env.ep_coll = env.ep_coll + (comm & d.collided.any(-1)).long()
+    env.ep_coll = env.ep_coll + (comm & (d.transmissions >= 2)).long()  # robots that send collide too
     env.ep_deliv = env.ep_deliv + (d.block >= 0).long()
     env.terminated = env.terminated | success
     env.truncated = env.truncated | (live & ~success & (env.k >= cfg.K))

@@ -6,7 +6,7 @@ The scenarios and channels are the single-robot env's; what a team adds is writt
     ("robot",   "observation")  uint8 [B, L, 4, N, N]  own belief, own AoI, positions (1: itself,
                                                        2: a teammate), vessel (1 + targets left with
                                                        env.targets_left_in_obs)
-    ("robot",   "action")       long  [B, L]
+    ("robot",   "action")       long  [B, L]           a move; with env.robots_send="learned", move + 4·send
     ("robot",   "reward")       float [B, L, 1]        ρ to every robot on the team's success, else
                                                        σ·χ of its own move while it is out
     ("robot",   "docked")       bool  [B, L, 1]        back on the vessel with the task done
@@ -16,6 +16,8 @@ The scenarios and channels are the single-robot env's; what a team adds is writt
                                                        as in the single-robot env
     ("episode", "robot_n_step") long  [B, L]           the slot each robot docked (the last slot if never)
     ("episode", "robot_docked") bool  [B, L]           whether it docked
+    ("episode", "robot_transmissions") long [B, L]     with robots that send (env.robots_send): its
+    ("episode", "robot_deliveries")    long [B, L]     transmissions, and those delivered alone
 
 The rules a team needs (one robot: exactly the single-robot env, tests/test_team_env.py):
 - Robots start on distinct cells of the bottom row. They are solid: a move into a cell another
@@ -23,6 +25,9 @@ The rules a team needs (one robot: exactly the single-robot env, tests/test_team
   obstacle does. The vessel's cell holds any number of them.
 - Every robot keeps its own belief and AoI, senses its own field of view, and receives every block
   the channel delivers (a broadcast: the acoustic channel reaches the whole team).
+- With env.robots_send, a robot out on the mission may also broadcast its own view on the buoys'
+  collision channel (channels/robot_senders.py); a learned sender pays η for each collision it is
+  in, as a buoy does (its reward only: the buoys' and the episode's return carry the task reward).
 - A target is visited by whichever robot reaches it. A robot that reaches the vessel once every
   target is visited docks: it stays there and acts no more. The episode succeeds, and ends, when
   the last robot docks; N_step is that slot.
@@ -39,6 +44,7 @@ from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
 from .channels import CHANNELS
+from .channels.robot_senders import RobotSenders
 from .config import EnvConfig
 from .cppomdp_env import CPPOMDPEnv
 from .grid import FREE, OBSTACLE, UNKNOWN, Grid
@@ -65,6 +71,8 @@ class TeamEnv(EnvBase):
         self.grid = grid = Grid(cfg.N, cfg.blocks_per_side, cfg.v_l, self.device)
         self.scenario, self.channel = SCENARIOS[cfg.task](cfg, grid, num_envs), CHANNELS[cfg.channel](cfg, grid, num_envs)
         self.link, self.record_heatmaps = None, record_heatmaps  # the ideal link only
+        self.senders = (None if cfg.robots_send == "never" else
+                        RobotSenders(cfg.robots_send, cfg.robot_send_p, self.channel, grid, self.device))
         self.rng = torch.Generator(device=self.device)
         self._set_seed(seed)
         for build in (self._alloc_state, self.reset_heatmaps, self._make_specs):
@@ -84,6 +92,7 @@ class TeamEnv(EnvBase):
         self.window_collided = z(B, G, dtype=torch.bool)
         self.ep_return = z(B, dtype=torch.float32)
         self.ep_tx, self.ep_coll, self.ep_deliv = z(B), z(B), z(B)
+        self.robot_tx, self.robot_deliv = z(B, L), z(B, L)  # with robots that send
         self._others = ~torch.eye(L, dtype=torch.bool, device=dev)  # [L, L]: robot pairs l != m
 
     # The done flags and the heatmaps are the single-robot env's: visits count every robot's cell, and
@@ -94,6 +103,8 @@ class TeamEnv(EnvBase):
 
     def _set_seed(self, seed: int | None):
         self.rng.manual_seed(0 if seed is None else int(seed))
+        if self.senders is not None:
+            self.senders.seed(seed)
 
     # ------------------------------------------------------------------ specs
     def _make_specs(self):
@@ -108,11 +119,13 @@ class TeamEnv(EnvBase):
                               comm_slot=flag(B, G, 1), shape=(B, G)),
             episode=Composite(n_step=count(), success=flag(B, 1), transmissions=count(), collisions=count(),
                               deliveries=count(), robot_n_step=count(B, L), robot_docked=flag(B, L), shape=(B,),
+                              **({"robot_transmissions": count(B, L), "robot_deliveries": count(B, L)}
+                                 if self.senders is not None else {}),
                               **{"return": Unbounded(shape=(B, 1), device=dev)}),
             slot=count(), shape=(B,),
         )
         self.full_action_spec = Composite(
-            robot=Composite(action=Categorical(4, shape=(B, L), device=dev), shape=(B, L)),
+            robot=Composite(action=Categorical(cfg.robot_actions, shape=(B, L), device=dev), shape=(B, L)),
             sensors=Composite(action=Categorical(cfg.sensor_actions, shape=(B, G), device=dev), shape=(B, G)),
             shape=(B,),
         )
@@ -141,7 +154,7 @@ class TeamEnv(EnvBase):
         n, N2 = pos.shape[0], self.cfg.N**2
         robot = torch.arange(self.L, device=self.device).repeat_interleave(cells.shape[1] // self.L)
         flat = (robot * N2)[None] + cells  # cell ids into each robot's [L * N2] maps
-        belief, aoi = self.belief[r].view(n, -1), self.aoi[r].view(n, -1)
+        belief, aoi = self.belief[r].view(n, self.L * N2), self.aoi[r].view(n, self.L * N2)  # n may be 0
         belief.scatter_(1, flat, self.map[r].gather(1, cells))
         aoi.scatter_(1, flat, torch.zeros_like(flat, dtype=torch.uint8))
         if rows is not None:
@@ -172,6 +185,7 @@ class TeamEnv(EnvBase):
         self.terminated, self.truncated = self.terminated & keep, self.truncated & keep
         self.window_collided = self.window_collided & keep[:, None]
         self.docked, self.docked_at = self.docked & keep[:, None], self.docked_at * keep[:, None]
+        self.robot_tx, self.robot_deliv = self.robot_tx * keep[:, None], self.robot_deliv * keep[:, None]
         self.map = self.map.index_copy(0, rows, self.scenario.true_map(self.grid.cell_id(self.pos))[rows])
         self.belief[rows], self.aoi[rows] = UNKNOWN, self.cfg.aoi_max
         self._sense(None if self.channel.whole_map else self.pos.new_empty(B, 0), rows=rows)
@@ -199,6 +213,7 @@ class TeamEnv(EnvBase):
         out = live[:, None] & ~self.docked  # [B, L]: the robots still out on the mission
         comm = live & (self.k % cfg.K_p == 0)
         sent_from = self.pos
+        action, send_bit = (action, None) if self.senders is None else self.senders.split(action)
 
         # 1. The moves, against the map of slot k.
         attempted = self.pos + grid.moves[action]
@@ -231,8 +246,17 @@ class TeamEnv(EnvBase):
         self.scenario.visit(self.pos, drift[:, None] & ~self.docked)  # a target that drifts onto a robot
         self.map = self.scenario.true_map(grid.cell_id(self.pos))
 
-        # 3. The channel, then each robot's own sensing; the grids already done keep their maps.
+        # 3. The channel (with the robots' own messages), then each robot's own sensing; the grids
+        # already done keep their maps.
         d = self.channel.deliver(sensor_action, comm)
+        task_reward = reward
+        if self.senders is not None:
+            robots = self.senders.sending(send_bit, out & comm[:, None])
+            d, robot_collided, robot_delivered = self.senders.merge(d, sensor_action, comm, robots, self.pos)
+            self.robot_tx, self.robot_deliv = self.robot_tx + robots, self.robot_deliv + robot_delivered
+            self.ep_deliv = self.ep_deliv + robot_delivered.any(-1)  # close_slot counts the buoys' blocks
+            if send_bit is not None:  # a learned sender pays for its collisions, as a buoy does
+                reward = reward - cfg.eta * robot_collided.float()
         frozen = (~live).nonzero().squeeze(-1)  # rare under a collector: done grids reset at once
         kept = self.belief[frozen], self.aoi[frozen]  # copies of those grids' maps only
         torch.clamp(self.aoi, max=cfg.aoi_max - 1, out=self.aoi).add_(1)
@@ -240,7 +264,7 @@ class TeamEnv(EnvBase):
         self.belief[frozen], self.aoi[frozen] = kept
 
         # 4. Sensor reward shares and episode counters.
-        sensor_reward = close_slot(self, d, comm, live, reward.sum(-1), success)
+        sensor_reward = close_slot(self, d, comm, live, task_reward.sum(-1), success)
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(grid.cell_id(self.pos[out]), minlength=cfg.N**2)
             hit = (d.block >= 0)[:, None] & out  # [B, L]
@@ -255,7 +279,7 @@ class TeamEnv(EnvBase):
     def checked_action(self, key: tuple[str, str], action: torch.Tensor | None) -> torch.Tensor:
         """`action` of `key` ("robot" [B, L] or "sensors" [B, G]) as a long tensor, or a ValueError
         naming the key, before the step changes anything."""
-        shape, n = ((self.B, self.L), 4) if key[0] == "robot" else ((self.B, self.G), self.cfg.sensor_actions)
+        shape, n = ((self.B, self.L), self.cfg.robot_actions) if key[0] == "robot" else ((self.B, self.G), self.cfg.sensor_actions)
         return check_action(key, action, shape, n)
 
     # ------------------------------------------------------------------ outputs
@@ -290,6 +314,8 @@ class TeamEnv(EnvBase):
                    "transmissions": self.ep_tx.unsqueeze(1), "collisions": self.ep_coll.unsqueeze(1),
                    "deliveries": self.ep_deliv.unsqueeze(1), "robot_n_step": robot_n_step,
                    "robot_docked": self.docked.clone()}
+        if self.senders is not None:
+            episode.update(robot_transmissions=self.robot_tx.clone(), robot_deliveries=self.robot_deliv.clone())
         bB = self.batch_size
         return TensorDict({
             "robot": TensorDict(robot, [B, L], device=dev),

@@ -199,10 +199,11 @@ def greedy_policy(group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.
     """The group's Q-network and greedy `QValueModule`, and nothing else: what evaluating a
     trained policy needs (no optimizer, no replay buffer, no target network)."""
     if group == "robot" and env_cfg.n_robots > 1 and cfg.team_network != "shared":  # a network per robot
-        net = SensorQNet(cfg.network, env_cfg.n_robots, 4, env_cfg.aoi_max, share_params=cfg.team_network == "shared_id",
+        net = SensorQNet(cfg.network, env_cfg.n_robots, env_cfg.robot_actions, env_cfg.aoi_max,
+                         share_params=cfg.team_network == "shared_id",
                          N=env_cfg.N, block=env_cfg.block, width=cfg.width, channels=4)
     elif group == "robot":
-        net = robot_qnet(cfg.network, 4, env_cfg.aoi_max, N=env_cfg.N, block=env_cfg.block, width=cfg.width,
+        net = robot_qnet(cfg.network, env_cfg.robot_actions, env_cfg.aoi_max, N=env_cfg.N, block=env_cfg.block, width=cfg.width,
                          dueling=cfg.dueling, layer_norm=cfg.layer_norm)
     else:
         net = SensorQNet(cfg.network, env_cfg.n_sensors, env_cfg.sensor_actions, env_cfg.aoi_max,
@@ -232,7 +233,7 @@ class DQNLearner:
         self.demo_capacity = demo_capacity or (cfg.demo_episodes * env_cfg.K if cfg.demo_planner else 0)
         self.group, self.cfg, self.env_cfg, self.device = group, cfg, env_cfg, torch.device(device)
         if group == "robot":  # several robots share one network, trained on every robot's transitions
-            n_actions, self.shape = 4, ((env_cfg.n_robots,) if env_cfg.n_robots > 1 else ())
+            n_actions, self.shape = env_cfg.robot_actions, ((env_cfg.n_robots,) if env_cfg.n_robots > 1 else ())
         else:
             n_actions, self.shape = env_cfg.sensor_actions, (env_cfg.n_sensors,)
         self.n_actions = n_actions

@@ -103,6 +103,8 @@ def evaluate(
     played = torch.zeros(num_envs, dtype=torch.long, device=env.device)
     link = ("deliveries", "lost", "delayed") if env.link is not None else ()  # the link's counters
     team = ("robot_n_step", "robot_docked") if env_cfg.n_robots > 1 else ()  # the slot each robot docked
+    if getattr(env, "senders", None) is not None:  # robots that send (TeamEnv): per robot
+        team += ("robot_transmissions", "robot_deliveries")
     rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions", *link, *team)}
     repeats = RepeatCounter(num_envs, env.device) if env.channel.action_is_block else None
     td = env.reset()
@@ -135,6 +137,9 @@ def evaluate(
     if team:  # per robot: the median slot it docked (the episode's last when it never did) and how often it did
         out["robot_n_step_p50"] = np.median(arr["robot_n_step"], 0).tolist()
         out["robot_docked_rate"] = arr["robot_docked"].mean(0).tolist()
+    if "robot_transmissions" in arr:  # per robot and episode: its own messages sent, and delivered alone
+        out["robot_transmissions_mean"] = arr["robot_transmissions"].mean(0).tolist()
+        out["robot_deliveries_mean"] = arr["robot_deliveries"].mean(0).tolist()
     heat = env.heatmaps()
     out["heatmap_visits"] = (heat["visits"] / heat["visits"].sum().clamp(min=1)).cpu().tolist()
     out["heatmap_blocks"] = (heat["blocks"] / heat["blocks"].sum().clamp(min=1)).cpu().tolist()

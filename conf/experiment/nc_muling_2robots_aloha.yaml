@@ -1,0 +1,11 @@
+# @package _global_
+# NC on muling with two robots and four targets, and robots that send (docs/model.md, "Robots that
+# send"): each robot also broadcasts its own view with probability env.robot_send_p (ALOHA), the team alone on the collision channel (the buoys silent).
+#   python -m cppomdp_rl +experiment=nc_muling_2robots_aloha
+defaults:
+  - override /strategy: nc
+  - override /scenario: muling
+env:
+  n_robots: 2
+  n_targets: 4  # any robot may visit any target
+  robots_send: aloha

@@ -1,0 +1,11 @@
+# @package _global_
+# NC on muling with two robots and four targets, and robots that send (docs/model.md, "Robots that
+# send"): each robot also learns when to broadcast its own view (a send bit beside its move), the team alone on the collision channel (the buoys silent).
+#   python -m cppomdp_rl +experiment=nc_muling_2robots_sending
+defaults:
+  - override /strategy: nc
+  - override /scenario: muling
+env:
+  n_robots: 2
+  n_targets: 4  # any robot may visit any target
+  robots_send: learned

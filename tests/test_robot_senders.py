@@ -146,3 +146,27 @@ def test_a_sending_team_is_named_for_it_and_its_robots_learn_eight_actions():
     td = greedy_policy("robot", c.robot, c.env)(env.reset())
     assert td.get(("robot", "action_value")).shape == (3, 2, 8)
     env.rand_step(td)  # the env takes every one of the eight actions (its spec)
+
+
+def test_news_is_a_view_that_a_teammate_gets_wrong():
+    env = TeamEnv(cfg(robots_send="aloha"), num_envs=1, seed=0)
+    place(env, [(5, 1), (0, 10)], targets=[(5, 2), (11, 11), (11, 10), (10, 11)])
+    news = lambda: env.senders.news(env.belief, env.map, env.pos, env._others)[0].tolist()  # noqa: E731
+    assert news() == [True, False]  # robot 0 sees a target robot 1 has not; robot 1 sees empty cells only
+    env.belief[0, 1] = env.map[0]  # robot 1 learns the true map
+    assert news() == [False, False]
+    env.belief[0, 0, 10 * 12 + 1] = TARGET  # robot 0 believes a target beside robot 1, which is not there
+    assert news() == [False, True]
+
+
+def test_the_evaluation_reports_how_often_robots_send_with_and_without_news():
+    from cppomdp_rl.senders import make_sender
+    from cppomdp_rl.training.evaluation import evaluate
+
+    c = cfg(robots_send="aloha", robot_send_p=0.25)
+    res = evaluate(c, "oracle", make_sender("silent", c), 1000, 500, seed=1)
+    for key in ("robot_send_rate_with_news", "robot_send_rate_without_news"):  # ALOHA ignores its view
+        assert abs(sum(res[key]) / 2 - 0.25) < 0.06, (key, res[key])  # ~1 000 slots with news: 4 sigma
+    assert all(0 < s < 1 for s in res["robot_news_share"])
+    sent, delivered = res["robot_transmissions_mean"], res["robot_deliveries_mean"]
+    assert all(0 < d < t for d, t in zip(delivered, sent))  # the teammate's sends collide with some

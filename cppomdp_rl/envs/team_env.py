@@ -16,8 +16,9 @@ The scenarios and channels are the single-robot env's; what a team adds is writt
                                                        as in the single-robot env
     ("episode", "robot_n_step") long  [B, L]           the slot each robot docked (the last slot if never)
     ("episode", "robot_docked") bool  [B, L]           whether it docked
-    ("episode", "robot_transmissions") long [B, L]     with robots that send (env.robots_send): its
-    ("episode", "robot_deliveries")    long [B, L]     transmissions, and those delivered alone
+    ("episode", "robot_...")    long  [B, L]           with robots that send (env.robots_send): its
+                                                       communication slots, transmissions, deliveries,
+                                                       and news (RobotSenders.COUNTERS)
 
 The rules a team needs (one robot: exactly the single-robot env, tests/test_team_env.py):
 - Robots start on distinct cells of the bottom row. They are solid: a move into a cell another
@@ -92,7 +93,7 @@ class TeamEnv(EnvBase):
         self.window_collided = z(B, G, dtype=torch.bool)
         self.ep_return = z(B, dtype=torch.float32)
         self.ep_tx, self.ep_coll, self.ep_deliv = z(B), z(B), z(B)
-        self.robot_tx, self.robot_deliv = z(B, L), z(B, L)  # with robots that send
+        self.send_counts = {k: z(B, L) for k in (RobotSenders.COUNTERS if self.senders is not None else ())}
         self._others = ~torch.eye(L, dtype=torch.bool, device=dev)  # [L, L]: robot pairs l != m
 
     # The done flags and the heatmaps are the single-robot env's: visits count every robot's cell, and
@@ -119,8 +120,7 @@ class TeamEnv(EnvBase):
                               comm_slot=flag(B, G, 1), shape=(B, G)),
             episode=Composite(n_step=count(), success=flag(B, 1), transmissions=count(), collisions=count(),
                               deliveries=count(), robot_n_step=count(B, L), robot_docked=flag(B, L), shape=(B,),
-                              **({"robot_transmissions": count(B, L), "robot_deliveries": count(B, L)}
-                                 if self.senders is not None else {}),
+                              **{k: count(B, L) for k in self.send_counts},
                               **{"return": Unbounded(shape=(B, 1), device=dev)}),
             slot=count(), shape=(B,),
         )
@@ -185,7 +185,7 @@ class TeamEnv(EnvBase):
         self.terminated, self.truncated = self.terminated & keep, self.truncated & keep
         self.window_collided = self.window_collided & keep[:, None]
         self.docked, self.docked_at = self.docked & keep[:, None], self.docked_at * keep[:, None]
-        self.robot_tx, self.robot_deliv = self.robot_tx * keep[:, None], self.robot_deliv * keep[:, None]
+        self.send_counts = {k: v * keep[:, None] for k, v in self.send_counts.items()}
         self.map = self.map.index_copy(0, rows, self.scenario.true_map(self.grid.cell_id(self.pos))[rows])
         self.belief[rows], self.aoi[rows] = UNKNOWN, self.cfg.aoi_max
         self._sense(None if self.channel.whole_map else self.pos.new_empty(B, 0), rows=rows)
@@ -251,9 +251,12 @@ class TeamEnv(EnvBase):
         d = self.channel.deliver(sensor_action, comm)
         task_reward = reward
         if self.senders is not None:
-            robots = self.senders.sending(send_bit, out & comm[:, None])
+            can_send = out & comm[:, None]
+            robots = self.senders.sending(send_bit, can_send)
+            news = self.senders.news(self.belief, self.map, self.pos, self._others) & can_send
             d, robot_collided, robot_delivered = self.senders.merge(d, sensor_action, comm, robots, self.pos)
-            self.robot_tx, self.robot_deliv = self.robot_tx + robots, self.robot_deliv + robot_delivered
+            for k, v in zip(RobotSenders.COUNTERS, (can_send, news, robots, robots & news, robot_delivered)):
+                self.send_counts[k] = self.send_counts[k] + v
             self.ep_deliv = self.ep_deliv + robot_delivered.any(-1)  # close_slot counts the buoys' blocks
             if send_bit is not None:  # a learned sender pays for its collisions, as a buoy does
                 reward = reward - cfg.eta * robot_collided.float()
@@ -314,8 +317,7 @@ class TeamEnv(EnvBase):
                    "transmissions": self.ep_tx.unsqueeze(1), "collisions": self.ep_coll.unsqueeze(1),
                    "deliveries": self.ep_deliv.unsqueeze(1), "robot_n_step": robot_n_step,
                    "robot_docked": self.docked.clone()}
-        if self.senders is not None:
-            episode.update(robot_transmissions=self.robot_tx.clone(), robot_deliveries=self.robot_deliv.clone())
+        episode.update({k: v.clone() for k, v in self.send_counts.items()})
         bB = self.batch_size
         return TensorDict({
             "robot": TensorDict(robot, [B, L], device=dev),

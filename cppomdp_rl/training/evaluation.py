@@ -77,6 +77,21 @@ class RepeatCounter:
 
 
 @torch.no_grad()
+def robot_sending(arr: dict) -> dict:
+    """Per robot: its messages per episode, sent and delivered, and how often it sends at a
+    communication slot when its view holds news for a teammate and when it does not (None where it
+    never had such a slot). A sender that reads its view sends more with news; ALOHA sends alike."""
+    total = {k: arr[k].sum(0) for k in arr if k.startswith("robot_") and k not in ("robot_n_step", "robot_docked")}
+    plain_slots = total["robot_comm_slots"] - total["robot_news_slots"]
+    plain_tx = total["robot_transmissions"] - total["robot_news_transmissions"]
+    rate = lambda tx, slots: [float(t / n) if n else None for t, n in zip(tx, slots)]  # noqa: E731
+    return {"robot_transmissions_mean": arr["robot_transmissions"].mean(0).tolist(),
+            "robot_deliveries_mean": arr["robot_deliveries"].mean(0).tolist(),
+            "robot_news_share": rate(total["robot_news_slots"], total["robot_comm_slots"]),
+            "robot_send_rate_with_news": rate(total["robot_news_transmissions"], total["robot_news_slots"]),
+            "robot_send_rate_without_news": rate(plain_tx, plain_slots)}
+
+
 def evaluate(
     env_cfg: EnvConfig,
     robot: TensorDictModuleBase | str,
@@ -103,8 +118,7 @@ def evaluate(
     played = torch.zeros(num_envs, dtype=torch.long, device=env.device)
     link = ("deliveries", "lost", "delayed") if env.link is not None else ()  # the link's counters
     team = ("robot_n_step", "robot_docked") if env_cfg.n_robots > 1 else ()  # the slot each robot docked
-    if getattr(env, "senders", None) is not None:  # robots that send (TeamEnv): per robot
-        team += ("robot_transmissions", "robot_deliveries")
+    team += tuple(getattr(env, "send_counts", ()))  # robots that send (TeamEnv): per robot
     rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions", *link, *team)}
     repeats = RepeatCounter(num_envs, env.device) if env.channel.action_is_block else None
     td = env.reset()
@@ -137,9 +151,8 @@ def evaluate(
     if team:  # per robot: the median slot it docked (the episode's last when it never did) and how often it did
         out["robot_n_step_p50"] = np.median(arr["robot_n_step"], 0).tolist()
         out["robot_docked_rate"] = arr["robot_docked"].mean(0).tolist()
-    if "robot_transmissions" in arr:  # per robot and episode: its own messages sent, and delivered alone
-        out["robot_transmissions_mean"] = arr["robot_transmissions"].mean(0).tolist()
-        out["robot_deliveries_mean"] = arr["robot_deliveries"].mean(0).tolist()
+    if "robot_transmissions" in arr:  # robots that send: per robot, over the test episodes
+        out.update(robot_sending(arr))
     heat = env.heatmaps()
     out["heatmap_visits"] = (heat["visits"] / heat["visits"].sum().clamp(min=1)).cpu().tolist()
     out["heatmap_blocks"] = (heat["blocks"] / heat["blocks"].sum().clamp(min=1)).cpu().tolist()

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import torch
 
+from ..grid import FREE, UNKNOWN
 from .base import Channel, Delivery
 
 ROBOT_SENDING = ("never", "aloha", "learned")
@@ -24,6 +25,12 @@ SEND_SEED = 0x53454E44  # the ALOHA draws' generator: the env's seed XOR this
 
 
 class RobotSenders:
+    # Per robot and episode ([B, L] counts, episode keys): communication slots it was out on, those
+    # when its view held news for a teammate (RobotSenders.news), its
+    # transmissions, those with news, and its messages delivered (alone on the channel).
+    COUNTERS = ("robot_comm_slots", "robot_news_slots", "robot_transmissions", "robot_news_transmissions",
+                "robot_deliveries")
+
     def __init__(self, mode: str, p: float, channel: Channel, grid, device: torch.device):
         if mode not in ROBOT_SENDING[1:]:
             raise ValueError(f"env.robots_send={mode!r}: RobotSenders takes one of {ROBOT_SENDING[1:]}")
@@ -45,6 +52,18 @@ class RobotSenders:
             return send_bit & can_send
         draw = torch.rand(can_send.shape, generator=self.rng, device=can_send.device)
         return (draw < self.p) & can_send
+
+    def news(self, belief: torch.Tensor, true_map: torch.Tensor, pos: torch.Tensor, others: torch.Tensor) -> torch.Tensor:
+        """[B, L] bool: the robots whose view at `pos` [B, L, 2] corrects some teammate's `belief`
+        [B, L, N*N] (from the slot before) on `true_map` [B, N*N]: a cell it believes wrong, other
+        than an empty cell it has never seen (a target or a wall it does not know, or one that has
+        moved). `others` [L, L] marks the pairs of distinct robots. What makes a message worth sending."""
+        B, L = pos.shape[:2]
+        views = self.grid.fov_cells[self.grid.cell_id(pos)].flatten(1)  # [B, L*F]: robot l's view cells
+        held = belief.gather(2, views[:, None].expand(B, L, -1))  # [B, m, L*F]: robot m's belief there
+        truth = true_map.gather(1, views)[:, None]
+        wrong = (held != truth) & ~((held == UNKNOWN) & (truth == FREE))
+        return (wrong.view(B, L, L, -1).any(-1) & others).any(1)  # [B, m, l] → any teammate m
 
     def merge(self, d: Delivery, sensor_action: torch.Tensor, comm: torch.Tensor, robots: torch.Tensor,
               pos: torch.Tensor) -> tuple[Delivery, torch.Tensor, torch.Tensor]:

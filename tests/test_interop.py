@@ -134,3 +134,27 @@ def test_the_parallel_env_counts_the_sensors_actions_on_communication_slots_only
             assert all(rewards[f"sensor_{g}"] < 0 for g in range(9))
     K_p = EnvConfig().K_p
     assert slots[:2 * K_p] == [k % K_p == 0 for k in range(2 * K_p)]
+
+
+def test_the_robot_faces_play_a_finished_runs_learned_sender():
+    from gymnasium.utils.env_checker import check_env
+
+    from cppomdp_rl.training.load import load_run
+
+    run = "experiments/results/reproduce/cjcc_muling_s0"  # a committed CJCC run, greedy weights kept
+    env = RobotEnv.from_run(run)
+    cfg, _, senders = load_run(run)
+    assert env.cfg == cfg.env
+    check_env(RobotEnv.from_run(run), skip_render_check=True)
+    env.reset(seed=3)
+    learned, closest, differs = env._sender, make_sender("closest", env.cfg), 0
+    for t in range(60):  # the sensor side is the run's network: on some slots it is not the closest block
+        with torch.no_grad():
+            chosen = learned(env._td.clone()).get(("sensors", "action"))
+        differs += int(not torch.equal(chosen, closest(env._td.clone()).get(("sensors", "action"))))
+        env.step(t % 4)
+    assert differs > 0
+    venv = CPPOMDPVecEnv.from_run(run, num_envs=4)
+    assert venv.reset().shape == (4, 4, 12, 12) and venv.cfg == cfg.env
+    with pytest.raises(ValueError, match="n_robots"):
+        RobotEnv.from_run("experiments/results/team/cc_muling_2robots_s0")

@@ -1,7 +1,9 @@
-"""The robot alone as a Gymnasium env: one grid, the sensor side a named heuristic sender.
+"""The robot alone as a Gymnasium env: one grid, the sensor side a named heuristic sender or a
+finished run's sender (its learned sensors).
 
     from cppomdp_rl.interop import RobotEnv
     env = RobotEnv(task="muling", channel="centralized", sender="closest")
+    env = RobotEnv.from_run("experiments/results/reproduce/cjcc_muling_s0")  # CJCC's learned sensor
     obs, info = env.reset(seed=0)
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 
@@ -17,23 +19,28 @@ import gymnasium
 import torch
 
 from ..envs import CPPOMDPEnv, EnvConfig
-from ..senders import make_sender
-from .spaces import robot_space, step
+from .spaces import robot_space, run_sender, sender_factory, step
 
 
 class RobotEnv(gymnasium.Env):
     metadata = {"render_modes": []}
 
-    def __init__(self, sender: str = "closest", backend: str = "auto", env_cfg: EnvConfig | None = None,
+    def __init__(self, sender="closest", backend: str = "auto", env_cfg: EnvConfig | None = None,
                  **env_keys):
+        """`sender`: a sender's name (senders.SENDERS) or a `seed -> sender` factory."""
         if env_cfg is not None and env_keys:
             raise ValueError(f"give env_cfg or env keys, not both (got {sorted(env_keys)})")
         self.cfg = env_cfg.validate() if env_cfg is not None else EnvConfig.from_kwargs(**env_keys)
-        self.sender_name, self.backend = sender, backend
-        make_sender(sender, self.cfg)  # an unknown or unfitting sender is refused here, not at reset
+        self.make_sender, self.backend = sender_factory(sender, self.cfg), backend
         self._env = CPPOMDPEnv(self.cfg, num_envs=1, seed=0, backend=backend)
         self.observation_space, self.action_space = robot_space(self._env)
         self._td, self._ended = None, False
+
+    @classmethod
+    def from_run(cls, run_dir, backend: str = "auto") -> "RobotEnv":
+        """The robot alone in a finished run's world, with that run's sender (training/load.py)."""
+        env_cfg, senders = run_sender(run_dir)
+        return cls(sender=senders, backend=backend, env_cfg=env_cfg)
 
     def _obs(self):
         return self._td.get(("robot", "observation"))[0].cpu().numpy()
@@ -43,7 +50,7 @@ class RobotEnv(gymnasium.Env):
         if seed is not None or self._td is None:
             s = int(self.np_random.integers(2**31)) if seed is None else int(seed)
             self._env = CPPOMDPEnv(self.cfg, num_envs=1, seed=s, backend=self.backend)
-            self._sender = make_sender(self.sender_name, self.cfg, seed=s)
+            self._sender = self.make_sender(s)
             self._td = self._env.reset()
         elif not self._ended:
             self._td.set("_reset", torch.ones(1, 1, dtype=torch.bool, device=self._env.device))
@@ -54,7 +61,8 @@ class RobotEnv(gymnasium.Env):
     def step(self, action):
         if self._td is None:
             raise RuntimeError("call reset() before step()")
-        self._sender(self._td)
+        with torch.no_grad():  # a learned sender acts greedily
+            self._sender(self._td)
         nxt, self._td = step(self._env, self._td, torch.tensor([int(action)]), self._td.get(("sensors", "action")))
         terminated, truncated = bool(nxt.get("terminated")[0]), bool(nxt.get("truncated")[0])
         obs = nxt.get(("robot", "observation"))[0].cpu().numpy()  # the episode's last slot, not the reset

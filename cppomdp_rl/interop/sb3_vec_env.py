@@ -6,7 +6,8 @@
     venv = VecMonitor(CPPOMDPVecEnv(num_envs=64, sender="closest", task="muling", channel="centralized"))
     DQN("MlpPolicy", venv).learn(10_000)
 
-The robot is SB3's agent; the sensor side is a named heuristic sender. SB3's conventions: a grid
+The robot is SB3's agent; the sensor side is a named heuristic sender, or a finished run's
+(`CPPOMDPVecEnv.from_run(run_dir, num_envs=...)`: its learned sensors). SB3's conventions: a grid
 whose episode ends is reset at once, the observation returned is the new episode's, the last one
 is `infos[i]["terminal_observation"]`, and `infos[i]["TimeLimit.truncated"]` says the episode ran
 out of slots rather than ended.
@@ -19,22 +20,27 @@ import torch
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from ..envs import CPPOMDPEnv, EnvConfig
-from ..senders import make_sender
-from .spaces import robot_space, step
+from .spaces import robot_space, run_sender, sender_factory, step
 
 
 class CPPOMDPVecEnv(VecEnv):
-    def __init__(self, num_envs: int = 16, sender: str = "closest", seed: int = 0, backend: str = "auto",
+    def __init__(self, num_envs: int = 16, sender="closest", seed: int = 0, backend: str = "auto",
                  env_cfg: EnvConfig | None = None, **env_keys):
         if env_cfg is not None and env_keys:
             raise ValueError(f"give env_cfg or env keys, not both (got {sorted(env_keys)})")
         self.cfg = env_cfg.validate() if env_cfg is not None else EnvConfig.from_kwargs(**env_keys)
-        self.sender_name, self.backend, self._seed = sender, backend, seed
+        self.make_sender, self.backend, self._seed = sender_factory(sender, self.cfg), backend, seed
         self.env = CPPOMDPEnv(self.cfg, num_envs=num_envs, seed=seed, backend=backend)
-        self.sender = make_sender(sender, self.cfg, seed=seed)
+        self.sender = self.make_sender(seed)
         obs, act = robot_space(self.env)
         super().__init__(num_envs, obs, act)
         self._td, self._actions = None, None
+
+    @classmethod
+    def from_run(cls, run_dir, num_envs: int = 16, seed: int = 0, backend: str = "auto") -> "CPPOMDPVecEnv":
+        """B grids of a finished run's world, with that run's sender (training/load.py)."""
+        env_cfg, senders = run_sender(run_dir)
+        return cls(num_envs=num_envs, sender=senders, seed=seed, backend=backend, env_cfg=env_cfg)
 
     def _robot_obs(self, td) -> np.ndarray:
         return td.get(("robot", "observation")).cpu().numpy()
@@ -42,7 +48,7 @@ class CPPOMDPVecEnv(VecEnv):
     def reset(self) -> np.ndarray:
         if self._seed is not None:  # seed(): the next reset starts from the seeded grids
             self.env = CPPOMDPEnv(self.cfg, num_envs=self.num_envs, seed=self._seed, backend=self.backend)
-            self.sender = make_sender(self.sender_name, self.cfg, seed=self._seed)
+            self.sender = self.make_sender(self._seed)
             self._seed = None
         self._td = self.env.reset()
         return self._robot_obs(self._td)
@@ -51,7 +57,8 @@ class CPPOMDPVecEnv(VecEnv):
         self._actions = torch.as_tensor(np.asarray(actions), dtype=torch.long).reshape(self.num_envs)
 
     def step_wait(self):
-        self.sender(self._td)
+        with torch.no_grad():  # a learned sender acts greedily
+            self.sender(self._td)
         nxt, self._td = step(self.env, self._td, self._actions, self._td.get(("sensors", "action")))
         done = nxt.get("done").reshape(-1).cpu().numpy()
         truncated = (nxt.get("truncated") & ~nxt.get("terminated")).reshape(-1).cpu().numpy()

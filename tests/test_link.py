@@ -45,8 +45,8 @@ def test_gilbert_elliott_stationary_loss_and_mean_burst_match_their_closed_forms
     B, T = 512, 4000
     link, rng = Link(cfg, B, 16, "cpu"), torch.Generator().manual_seed(3)
     link.reset(torch.arange(B), rng)
-    cells, block, comm = torch.zeros(B, 16, dtype=torch.long), torch.zeros(B, dtype=torch.long), torch.ones(B, dtype=torch.bool)
-    lost = torch.stack([link.transmit(cells, block, comm, torch.zeros(B, 144, dtype=torch.uint8), rng)[3]
+    cells, comm = torch.zeros(B, 16, dtype=torch.long), torch.ones(B, dtype=torch.bool)
+    lost = torch.stack([link.transmit(cells, comm, torch.zeros(B, 144, dtype=torch.uint8), rng)[3]
                         for _ in range(T)], 1)  # [B, T]
     assert cfg.mean_loss == pytest.approx(0.2) and cfg.stationary_bad == pytest.approx(0.2)
     rate = lost.float().mean().item()

@@ -20,6 +20,8 @@ SHARED = (("sensors", "observation"), ("sensors", "reward"), ("sensors", "comm_s
           ("episode", "success"), ("episode", "return"), ("episode", "transmissions"), ("episode", "collisions"),
           ("episode", "deliveries"), "done", "terminated", "truncated")
 
+LINK = (("episode", "lost"), ("episode", "delayed"))
+
 
 def lockstep(cfg: EnvConfig, backend: str, B: int, episodes: int, seed: int = 5) -> list[int]:
     """Plays the single-robot env (oracle planner, random sensors) and a one-robot TeamEnv on the
@@ -38,7 +40,7 @@ def lockstep(cfg: EnvConfig, backend: str, B: int, episodes: int, seed: int = 5)
         na, nb = single.step(a).get("next"), team.step(b).get("next")
         for key in COMPARED:
             assert torch.equal(na.get(key), nb.get(key)[:, 0]), (key, slot)
-        for key in SHARED:
+        for key in SHARED + LINK * (single.link is not None):
             assert torch.equal(na.get(key), nb.get(key)), (key, slot)
         done = na.get("done").squeeze(-1)
         n_steps += na.get(("episode", "n_step"))[done].flatten().tolist()
@@ -58,6 +60,15 @@ def test_one_robot_is_the_single_robot_env_slot_for_slot(task, channel):
     assert sum(n < cfg.K for n in n_steps) > len(n_steps) // 2  # the planner succeeds: docking is exercised
 
 
+@pytest.mark.parametrize("link", [{"model": "erasure", "p": 0.3},
+                                  {"model": "gilbert_elliott", "p_gb": 0.2, "p_bg": 0.5, "delay": 2},
+                                  {"delay": 3}], ids=("erasure", "gilbert_elliott_delayed", "delayed"))
+@pytest.mark.parametrize("channel", ("centralized", "distributed"))
+def test_one_robot_under_a_lossy_late_link_is_the_single_robot_env(link, channel):
+    cfg = EnvConfig.from_kwargs(task="muling", channel=channel, link=link)
+    lockstep(cfg, "torch", B=32, episodes=64)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("backend", ("torch", "fused"))
 @pytest.mark.parametrize("task", tuple(SCENARIOS))
@@ -68,7 +79,7 @@ def test_one_robot_gives_the_same_n_step_on_10000_episodes(task, channel, backen
 
 
 def team(task="muling", channel="centralized", L=2, **kw) -> tuple[TeamEnv, object]:
-    env = TeamEnv(EnvConfig(task=task, channel=channel, n_robots=L, **kw), num_envs=1, seed=0)
+    env = TeamEnv(EnvConfig.from_kwargs(task=task, channel=channel, n_robots=L, **kw), num_envs=1, seed=0)
     return env, env.reset()
 
 
@@ -142,6 +153,23 @@ def test_every_robot_receives_the_delivered_block_and_keeps_its_own_field_of_vie
     assert positions[0, 1, 0] == 1 and positions[0, 1, 11] == 2 and positions[1, 1, 11] == 1
 
 
+def test_a_lost_message_is_lost_to_the_whole_team_and_a_late_one_reaches_every_robot():
+    env, _ = team(link={"model": "erasure", "p": 1.0})
+    td = place(env, [(0, 0), (11, 0)], targets=[(5, 5)], active=[True])
+    out = step(env, td, [UP, UP], sensors=torch.tensor([[4]]))  # the centre block, lost
+    assert (out.get(("robot", "observation"))[0, :, 0, 5, 5] == UNKNOWN).all()
+    assert out.get(("episode", "lost")).item() == 1
+    env, _ = team(link={"delay": 2})
+    td = place(env, [(0, 0), (11, 0)], targets=[(5, 5)], active=[True])
+    out = step(env, td, [UP, UP], sensors=torch.tensor([[4]]))  # sent at slot 0 (the map of slot 1)
+    for _ in range(2):  # d = 2 slots later: slot 3
+        assert (out.get(("robot", "observation"))[0, :, 0, 5, 5] == UNKNOWN).all()
+        out = step(env, out, [UP, UP])
+    obs = out.get(("robot", "observation"))[0]
+    assert (obs[:, 0, 5, 5] == TARGET).all() and (obs[:, 1, 5, 5] == 2).all()  # AoI d on arrival, both robots
+    assert out.get(("episode", "delayed")).item() == 1
+
+
 @pytest.mark.parametrize("task,n_targets", (("muling", 4), ("debris", 2)))
 def test_the_oracle_planner_brings_a_team_home(task, n_targets):
     env = TeamEnv(EnvConfig(task=task, channel="oracle", n_robots=2, n_targets=n_targets), num_envs=64, seed=3)
@@ -164,7 +192,6 @@ def test_make_env_picks_the_env_of_the_config():
     ({"n_robots": 13}, "env.n_robots=13"),
     ({"n_robots": 0}, "env.n_robots=0"),
     ({"n_targets": 9}, "env.n_targets=9"),
-    ({"n_robots": 2, "link": {"model": "erasure", "p": 0.1}}, "env.n_robots=2"),
 ])
 def test_a_team_the_model_cannot_hold_is_refused_naming_the_key(kwargs, key):
     with pytest.raises(ValueError, match=key.replace(".", r"\.")):

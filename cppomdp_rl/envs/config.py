@@ -130,8 +130,6 @@ class EnvConfig:
         need(self.aoi_max <= 255, "K", "<= 255 unless aoi_cap is set (AoI is stored as uint8)")
         need(isinstance(self.link, LinkConfig), "link", "an env.link config (channels/link.py)")
         self.link.validate(not CHANNELS[self.channel].whole_map, self.K)
-        need(self.n_robots == 1 or not self.link.active, "n_robots",
-             "1 under a lossy or delayed env.link (several robots have the ideal link only)")
         need(self.robots_send in ROBOT_SENDING, "robots_send", f"one of {ROBOT_SENDING}")
         if self.robots_send != "never":
             need(self.n_robots > 1, "robots_send", "'never' with one robot (robots send to a team: env.n_robots > 1)")

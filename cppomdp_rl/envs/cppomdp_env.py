@@ -411,7 +411,7 @@ class CPPOMDPEnv(EnvBase):
         if self.link is None:
             self._sense_and_receive(obs, d.cells)
         else:  # loss and delay (channels/link.py)
-            cells, values, age, lost, sent = self.link.transmit(d.cells, d.block, comm, self.map, self.link_rng)
+            cells, values, age, lost, sent = self.link.transmit(d.cells, comm, self.map, self.link_rng)
             if values is not None:
                 self._receive_late(obs, cells, values, age)
                 cells = cells[:, :0]

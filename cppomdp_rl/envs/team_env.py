@@ -33,8 +33,9 @@ The rules a team needs (one robot: exactly the single-robot env, tests/test_team
   target is visited docks: it stays there and acts no more. The episode succeeds, and ends, when
   the last robot docks; N_step is that slot.
 
-Tensor ops only (no fused backend), on any device; the ideal link only (EnvConfig refuses a lossy
-one with several robots).
+The link under the channel (env.link) is one per grid: a message lost is lost to the whole team,
+and a delayed one reaches every robot d slots late, replacing only what each robot knows no more
+recently (as for one robot). Tensor ops only (no fused backend), on any device.
 """
 
 from __future__ import annotations
@@ -45,9 +46,10 @@ from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
 from .channels import CHANNELS
+from .channels.link import Link
 from .channels.robot_senders import RobotSenders
 from .config import EnvConfig
-from .cppomdp_env import CPPOMDPEnv
+from .cppomdp_env import LINK_SEED, CPPOMDPEnv
 from .grid import FREE, OBSTACLE, UNKNOWN, Grid
 from .scenarios import SCENARIOS
 from .scenarios.base import same_cell
@@ -71,10 +73,12 @@ class TeamEnv(EnvBase):
         self.cfg, self.B, self.L, self.G, self.backend = cfg, num_envs, cfg.n_robots, cfg.n_sensors, "torch"
         self.grid = grid = Grid(cfg.N, cfg.blocks_per_side, cfg.v_l, self.device)
         self.scenario, self.channel = SCENARIOS[cfg.task](cfg, grid, num_envs), CHANNELS[cfg.channel](cfg, grid, num_envs)
-        self.link, self.record_heatmaps = None, record_heatmaps  # the ideal link only
         self.senders = (None if cfg.robots_send == "never" else
                         RobotSenders(cfg.robots_send, cfg.robot_send_p, self.channel, grid, self.device))
-        self.rng = torch.Generator(device=self.device)
+        m = cfg.block**2 + (grid.fov_cells.shape[1] if self.senders is not None else 0)  # cells a slot delivers
+        self.link = Link(cfg.link, num_envs, m, self.device) if cfg.link.active else None  # None: ideal
+        self.record_heatmaps = record_heatmaps
+        self.rng, self.link_rng = torch.Generator(device=self.device), torch.Generator(device=self.device)
         self._set_seed(seed)
         for build in (self._alloc_state, self.reset_heatmaps, self._make_specs):
             build()
@@ -93,6 +97,7 @@ class TeamEnv(EnvBase):
         self.window_collided = z(B, G, dtype=torch.bool)
         self.ep_return = z(B, dtype=torch.float32)
         self.ep_tx, self.ep_coll, self.ep_deliv = z(B), z(B), z(B)
+        self.ep_lost, self.ep_delayed = z(B), z(B)  # the link's counters (episode keys only with a link)
         self.send_counts = {k: z(B, L) for k in (RobotSenders.COUNTERS if self.senders is not None else ())}
         self._others = ~torch.eye(L, dtype=torch.bool, device=dev)  # [L, L]: robot pairs l != m
 
@@ -104,6 +109,7 @@ class TeamEnv(EnvBase):
 
     def _set_seed(self, seed: int | None):
         self.rng.manual_seed(0 if seed is None else int(seed))
+        self.link_rng.manual_seed((0 if seed is None else int(seed)) ^ LINK_SEED)
         if self.senders is not None:
             self.senders.seed(seed)
 
@@ -121,6 +127,7 @@ class TeamEnv(EnvBase):
             episode=Composite(n_step=count(), success=flag(B, 1), transmissions=count(), collisions=count(),
                               deliveries=count(), robot_n_step=count(B, L), robot_docked=flag(B, L), shape=(B,),
                               **{k: count(B, L) for k in self.send_counts},
+                              **({"lost": count(), "delayed": count()} if self.link is not None else {}),
                               **{"return": Unbounded(shape=(B, 1), device=dev)}),
             slot=count(), shape=(B,),
         )
@@ -160,6 +167,17 @@ class TeamEnv(EnvBase):
         if rows is not None:
             self.belief[rows], self.aoi[rows] = belief.view(n, self.L, N2), aoi.view(n, self.L, N2)
 
+    def _receive_late(self, cells: torch.Tensor, values: torch.Tensor, age: int):
+        """A delayed message arrives at every robot: `cells` [B, m] (-1: none) show `values`, AoI
+        `age`, where that robot's information is no more recent (AoI >= age); each robot's field of
+        view is sensed after this."""
+        here = self.grid.cell_id(self.pos)[..., None]  # [B, L, 1]: each robot's own cell, sensed after this
+        safe = torch.where(cells[:, None] >= 0, cells[:, None], here)  # [B, L, m]
+        now_b, now_a = self.belief.gather(2, safe), self.aoi.gather(2, safe)
+        newer = (cells >= 0)[:, None] & (now_a >= age)
+        self.belief.scatter_(2, safe, torch.where(newer, values[:, None], now_b))
+        self.aoi.scatter_(2, safe, torch.where(newer, torch.full_like(now_a, age), now_a))
+
     def _starts(self, n: int) -> torch.Tensor:
         """Start columns [n, L], distinct per grid (one robot: the single-robot env's draw)."""
         N = self.cfg.N
@@ -186,6 +204,9 @@ class TeamEnv(EnvBase):
         self.window_collided = self.window_collided & keep[:, None]
         self.docked, self.docked_at = self.docked & keep[:, None], self.docked_at * keep[:, None]
         self.send_counts = {k: v * keep[:, None] for k, v in self.send_counts.items()}
+        if self.link is not None:
+            self.link.reset(rows, self.link_rng)
+            self.ep_lost, self.ep_delayed = self.ep_lost * keep, self.ep_delayed * keep
         self.map = self.map.index_copy(0, rows, self.scenario.true_map(self.grid.cell_id(self.pos))[rows])
         self.belief[rows], self.aoi[rows] = UNKNOWN, self.cfg.aoi_max
         self._sense(None if self.channel.whole_map else self.pos.new_empty(B, 0), rows=rows)
@@ -263,18 +284,27 @@ class TeamEnv(EnvBase):
         frozen = (~live).nonzero().squeeze(-1)  # rare under a collector: done grids reset at once
         kept = self.belief[frozen], self.aoi[frozen]  # copies of those grids' maps only
         torch.clamp(self.aoi, max=cfg.aoi_max - 1, out=self.aoi).add_(1)
-        self._sense(d.cells)
+        cells, got_through = d.cells, d.block  # the blocks the heatmap counts: all delivered, less the lost
+        if self.link is not None:  # loss and delay (channels/link.py), the same for the whole team
+            cells, values, age, lost, sent = self.link.transmit(d.cells, comm, self.map, self.link_rng)
+            if values is not None:
+                self._receive_late(cells, values, age)
+                cells = cells[:, :0]
+            self.ep_lost = self.ep_lost + lost.long()
+            self.ep_delayed = self.ep_delayed + ((sent & ~lost).long() if cfg.link.delay else 0)
+            got_through = torch.where(lost, -1, d.block)
+        self._sense(cells)
         self.belief[frozen], self.aoi[frozen] = kept
 
         # 4. Sensor reward shares and episode counters.
         sensor_reward = close_slot(self, d, comm, live, task_reward.sum(-1), success)
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(grid.cell_id(self.pos[out]), minlength=cfg.N**2)
-            hit = (d.block >= 0)[:, None] & out  # [B, L]
+            hit = (got_through >= 0)[:, None] & out  # [B, L]
             C = cfg.C
             if hit.any():
-                block = d.block[:, None].expand(B, L)[hit]
-                self.heat_blocks += torch.bincount(d.block[d.block >= 0], minlength=C)
+                block = got_through[:, None].expand(B, L)[hit]
+                self.heat_blocks += torch.bincount(got_through[got_through >= 0], minlength=C)
                 robot_block = grid.block_of_cell[grid.cell_id(sent_from[hit])]
                 self.heat_by_robot_block += torch.bincount(robot_block * C + block, minlength=C * C).view(C, C)
         return self._observe(reward[..., None], sensor_reward[..., None])
@@ -318,6 +348,8 @@ class TeamEnv(EnvBase):
                    "deliveries": self.ep_deliv.unsqueeze(1), "robot_n_step": robot_n_step,
                    "robot_docked": self.docked.clone()}
         episode.update({k: v.clone() for k, v in self.send_counts.items()})
+        if self.link is not None:
+            episode["lost"], episode["delayed"] = self.ep_lost.unsqueeze(1), self.ep_delayed.unsqueeze(1)
         bB = self.batch_size
         return TensorDict({
             "robot": TensorDict(robot, [B, L], device=dev),

@@ -93,13 +93,13 @@ class Link:
         if self.cfg.delay:
             self.queue_cells[rows] = -1
 
-    def transmit(self, cells: torch.Tensor, block: torch.Tensor, comm: torch.Tensor, true_map: torch.Tensor,
-                 rng: torch.Generator):
-        """One slot of the link. `cells` [B, m] and `block` [B] are what the channel delivered this
-        slot (-1: nothing), `true_map` the map they show. Returns (cells arriving now [B, m], their
-        values or None to read them from the current map, their AoI, lost [B] bool, sent [B] bool)."""
+    def transmit(self, cells: torch.Tensor, comm: torch.Tensor, true_map: torch.Tensor, rng: torch.Generator):
+        """One slot of the link. `cells` [B, m] are what the channel delivered this slot (-1:
+        nothing; a block, or with robots that send a robot's view), `true_map` the map they show.
+        Returns (cells arriving now [B, m], their values or None to read them from the current map,
+        their AoI, lost [B] bool, sent [B] bool)."""
         c = self.cfg
-        sent = block >= 0
+        sent = (cells >= 0).any(-1)
         lost = torch.zeros_like(sent)
         if c.model != "ideal":
             u = torch.rand(self.B, generator=rng, device=sent.device)

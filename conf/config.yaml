@@ -14,7 +14,7 @@ defaults:
 
 # Defaults are written once, in the schema (cppomdp_rl/config/schema.py: seed 0, device cpu, env_backend
 # auto, ...); this file only composes the groups and ties the run's name and channel to them.
-experiment: ${strategy.name}_${env.task}${robots_suffix:${env.n_robots},${env.robots_send}}  # _2robots: a team of two
+experiment: ${strategy.name}_${env.task}${robots_suffix:${env.n_robots},${env.robots_send},${env.delivery}}  # _2robots: a team of two
 strategy:  # a strategy is written once, in cppomdp_rl/config/strategies.py; conf/strategy/ names it
   channel: ${strategy_fact:${strategy.name},channel}
   learn_sensors: ${strategy_fact:${strategy.name},learn_sensors}

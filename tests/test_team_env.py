@@ -170,6 +170,23 @@ def test_a_lost_message_is_lost_to_the_whole_team_and_a_late_one_reaches_every_r
     assert out.get(("episode", "delayed")).item() == 1
 
 
+def test_a_scheduled_block_reaches_only_the_robot_nearest_it():
+    env, _ = team(delivery="scheduled", link={"delay": 1})
+    td = place(env, [(0, 0), (9, 3)], targets=[(5, 5)], active=[True])
+    env.belief[:] = UNKNOWN  # forget the random starts' views
+    out = step(env, td, [UP, UP], sensors=torch.tensor([[4]]))  # the centre block (4..7, 4..7), late by a slot
+    out = step(env, out, [UP, UP], sensors=torch.tensor([[0]]))
+    belief = out.get(("robot", "observation"))[0, :, 0]
+    assert belief[1, 5, 5] == TARGET and belief[0, 5, 5] == UNKNOWN  # robot 1, at (9, 5), is the nearer
+    env.pos[0, 1] = torch.tensor([11, 11])
+    for _ in range(3):  # on to the next communication slot (K_p = 5), robot 0 near the bottom-left block
+        out = step(env, out, [RIGHT, DOWN])
+    out = step(env, out, [RIGHT, DOWN], sensors=torch.tensor([[0]]))  # block 0: (0..3, 0..3), arrives at slot 6
+    out = step(env, out, [RIGHT, DOWN])
+    belief = out.get(("robot", "observation"))[0, :, 0]
+    assert belief[0, 0, 3] == FREE and belief[1, 0, 3] == UNKNOWN  # (3, 0): in no robot's view so far
+
+
 @pytest.mark.parametrize("task,n_targets", (("muling", 4), ("debris", 2)))
 def test_the_oracle_planner_brings_a_team_home(task, n_targets):
     env = TeamEnv(EnvConfig(task=task, channel="oracle", n_robots=2, n_targets=n_targets), num_envs=64, seed=3)
@@ -192,9 +209,14 @@ def test_make_env_picks_the_env_of_the_config():
     ({"n_robots": 13}, "env.n_robots=13"),
     ({"n_robots": 0}, "env.n_robots=0"),
     ({"n_targets": 9}, "env.n_targets=9"),
+    ({"delivery": "scheduled"}, "env.delivery='scheduled'.*one robot"),
+    ({"delivery": "scheduled", "n_robots": 2, "channel": "oracle"}, "env.delivery='scheduled'.*oracle"),
+    ({"delivery": "scheduled", "n_robots": 2, "channel": "distributed", "robots_send": "aloha"},
+     "env.delivery='scheduled'.*robots that send"),
+    ({"delivery": "multicast", "n_robots": 2}, "env.delivery='multicast'"),
 ])
 def test_a_team_the_model_cannot_hold_is_refused_naming_the_key(kwargs, key):
-    with pytest.raises(ValueError, match=key.replace(".", r"\.")):
+    with pytest.raises(ValueError, match=key.replace(".", r"\.").replace(r"\.*", ".*")):
         EnvConfig.from_kwargs(**kwargs)
 
 
@@ -222,6 +244,7 @@ def test_a_team_experiment_is_named_for_its_team():
     assert cfg.experiment == "djcc_muling_2robots" and (cfg.env.n_robots, cfg.env.n_targets) == (2, 4)
     cfg = compose_cfg("+experiment=cc_debris", "env.n_robots=3", "budget=smoke")
     assert cfg.experiment == "cc_debris_3robots"
+    assert compose_cfg("+experiment=cc_muling_2robots_scheduled", "budget=smoke").experiment == "cc_muling_2robots_scheduled"
 
 
 @pytest.mark.slow

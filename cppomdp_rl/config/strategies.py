@@ -23,8 +23,8 @@ class Strategy:
     senders: tuple[str, ...]  # the predetermined senders this strategy may use
     about: str
 
-    def run_name(self, task: str, n_robots: int = 1, robots_send: str = "never") -> str:
-        return f"{self.name}_{task}{robots_suffix(n_robots, robots_send)}"
+    def run_name(self, task: str, n_robots: int = 1, robots_send: str = "never", delivery: str = "broadcast") -> str:
+        return f"{self.name}_{task}{robots_suffix(n_robots, robots_send, delivery)}"
 
     def check(self, cfg) -> None:
         """Raise a ValueError naming both keys where `cfg` (a TrainConfig) contradicts this strategy."""
@@ -41,7 +41,8 @@ class Strategy:
         if s.sender not in self.senders:
             raise ValueError(f"strategy.sender={s.sender!r} contradicts strategy.name={self.name!r} ({self.about}): "
                              f"{self.name} takes strategy.sender in {self.senders}")
-        clash("experiment", cfg.experiment, self.run_name(cfg.env.task, cfg.env.n_robots, cfg.env.robots_send))
+        e = cfg.env
+        clash("experiment", cfg.experiment, self.run_name(e.task, e.n_robots, e.robots_send, e.delivery))
 
     def sender_for(self, phase, policies: dict, cfg, seed: int):
         """The sensors' policy in `phase`: the learned sensors' greedy policy (`policies["sensors"]`)
@@ -70,11 +71,13 @@ STRATEGIES: dict[str, Strategy] = {s.name: s for s in (
 PAPER_STRATEGIES = ("cjcc", "djcc", "cc", "rc", "oc")  # the paper's five (NC is this project's floor)
 
 
-def robots_suffix(n_robots, robots_send: str = "never") -> str:
-    """What a team adds to the run's name (conf/config.yaml's ${robots_suffix:...}): cc_muling_2robots,
-    and with robots that send (env.robots_send) djcc_muling_2robots_aloha or nc_muling_2robots_sending."""
+def robots_suffix(n_robots, robots_send: str = "never", delivery: str = "broadcast") -> str:
+    """What a team adds to the run's name (conf/config.yaml's ${robots_suffix:...}): cc_muling_2robots;
+    with robots that send (env.robots_send) djcc_muling_2robots_aloha or nc_muling_2robots_sending; with
+    a scheduled delivery cc_muling_2robots_scheduled."""
     sending = {"never": "", "aloha": "_aloha", "learned": "_sending"}.get(str(robots_send), f"_{robots_send}")
-    return "" if int(n_robots) == 1 else f"_{int(n_robots)}robots{sending}"
+    scheduled = "" if str(delivery) == "broadcast" else f"_{delivery}"
+    return "" if int(n_robots) == 1 else f"_{int(n_robots)}robots{sending}{scheduled}"
 
 
 def strategy_fact(name: str, fact: str):

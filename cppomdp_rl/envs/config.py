@@ -21,6 +21,7 @@ MAX_REWARD = 1e6
 MAX_DRIFT_POWER = 100.0
 MAX_TARGETS = 8
 MAX_ROBOTS = 8
+DELIVERIES = ("broadcast", "scheduled")
 
 
 @dataclass
@@ -53,6 +54,9 @@ class EnvConfig:
     # slot) or "learned" (the robot's action carries a send bit: 8 actions). Teams only.
     robots_send: str = "never"
     robot_send_p: float = 0.5
+    # Who of a team receives a buoy's block: "broadcast" (every robot, the acoustic channel) or
+    # "scheduled" (the one robot out on the mission nearest the block, picked by a central scheduler).
+    delivery: str = "broadcast"
     drift_power: float = 2.0  # P(z') ∝ (N - |z' - z|)^drift_power for openings and targets
     aoi_cap: int = 0  # AoI value that stands for "never seen"; 0 means K
     robot_cell_stays_free: bool = True  # a moving wall never closes over the robot's own cell
@@ -137,4 +141,10 @@ class EnvConfig:
                  "'never' on a channel without collisions (robots share the buoys' collision channel: "
                  "env.channel='distributed', as in DJCC and NC)")
         need(finite_in(self.robot_send_p, 0, 1), "robot_send_p", "finite, in [0, 1]")
+        need(self.delivery in DELIVERIES, "delivery", f"one of {DELIVERIES}")
+        if self.delivery == "scheduled":
+            need(self.n_robots > 1, "delivery", "'broadcast' with one robot (a scheduler picks among a team)")
+            need(not CHANNELS[self.channel].whole_map, "delivery", "'broadcast' on the oracle channel (no blocks to address)")
+            need(self.robots_send == "never", "delivery",
+                 "'broadcast' with robots that send (a robot's view reaches the whole team)")
         return self

@@ -25,7 +25,9 @@ The rules a team needs (one robot: exactly the single-robot env, tests/test_team
   robot holds at slot k, or into the cell another robot also moves into, fails as a move into an
   obstacle does. The vessel's cell holds any number of them.
 - Every robot keeps its own belief and AoI, senses its own field of view, and receives every block
-  the channel delivers (a broadcast: the acoustic channel reaches the whole team).
+  the channel delivers (a broadcast: the acoustic channel reaches the whole team), or with
+  env.delivery="scheduled" only the robot a central scheduler addresses: the one out on the mission
+  nearest the block.
 - With env.robots_send, a robot out on the mission may also broadcast its own view on the buoys'
   collision channel (channels/robot_senders.py); a learned sender pays η for each collision it is
   in, as a buoy does (its reward only: the buoys' and the episode's return carry the task reward).
@@ -155,8 +157,8 @@ class TeamEnv(EnvBase):
         pos = self.pos[r]
         here = self.grid.cell_id(pos)  # [n, L]
         cells = self.grid.fov_cells[here]  # [n, L, F]
-        if delivered.shape[1]:  # a broadcast: every robot receives the block
-            cells = torch.cat([cells, delivered[r, None].expand(-1, self.L, -1)], -1)
+        if delivered.shape[1]:  # every robot the delivery is addressed to receives it
+            cells = torch.cat([cells, self._addressed(delivered)[r]], -1)
         cells = torch.where(cells >= 0, cells, here[..., None]).flatten(1)  # [n, L*m] (own cell as padding)
         n, N2 = pos.shape[0], self.cfg.N**2
         robot = torch.arange(self.L, device=self.device).repeat_interleave(cells.shape[1] // self.L)
@@ -172,11 +174,27 @@ class TeamEnv(EnvBase):
         `age`, where that robot's information is no more recent (AoI >= age); each robot's field of
         view is sensed after this."""
         here = self.grid.cell_id(self.pos)[..., None]  # [B, L, 1]: each robot's own cell, sensed after this
-        safe = torch.where(cells[:, None] >= 0, cells[:, None], here)  # [B, L, m]
+        to = self._addressed(cells)  # [B, L, m]
+        safe = torch.where(to >= 0, to, here)
         now_b, now_a = self.belief.gather(2, safe), self.aoi.gather(2, safe)
-        newer = (cells >= 0)[:, None] & (now_a >= age)
+        newer = (to >= 0) & (now_a >= age)
         self.belief.scatter_(2, safe, torch.where(newer, values[:, None], now_b))
         self.aoi.scatter_(2, safe, torch.where(newer, torch.full_like(now_a, age), now_a))
+
+    def _addressed(self, cells: torch.Tensor) -> torch.Tensor:
+        """[B, L, m]: the delivered `cells` [B, m] (-1: none) each robot receives: all of them (a
+        broadcast), or with env.delivery="scheduled" the robot out on the mission nearest their
+        centre only (the first such robot on a tie)."""
+        to = cells[:, None].expand(-1, self.L, -1)
+        if self.cfg.delivery == "broadcast":
+            return to
+        got = cells >= 0
+        xy = torch.stack([cells % self.cfg.N, cells // self.cfg.N], -1).float()  # [B, m, 2]
+        centre = (xy * got[..., None]).sum(1) / got.sum(1, keepdim=True).clamp(min=1)  # [B, 2]
+        far = (self.pos.float() - centre[:, None]).square().sum(-1).masked_fill(self.docked, float("inf"))
+        receiver = far.argmin(-1)  # [B]
+        mine = receiver[:, None] == torch.arange(self.L, device=self.device)  # [B, L]
+        return torch.where(mine[..., None], to, -1)
 
     def _starts(self, n: int) -> torch.Tensor:
         """Start columns [n, L], distinct per grid (one robot: the single-robot env's draw)."""

@@ -348,8 +348,11 @@ class TeamEnv(EnvBase):
         positions = torch.where(own.bool(), own, mates[:, None].expand(B, L, N2))
         robot_obs = torch.stack([self.belief, self.aoi, positions, vessel[:, None].expand(B, L, N2)], 2)
         # The team's freshest information per cell, and robot l's cell holding l + 1.
-        freshest = self.aoi.argmin(1, keepdim=True)  # [B, 1, N2]: the first robot with the smallest AoI
-        team_belief, team_aoi = self.belief.gather(1, freshest)[:, 0], self.aoi.gather(1, freshest)[:, 0]
+        # The first robot with the smallest AoI, per cell, as one min over AoI·L + l: ATen's argmin
+        # over the short robot axis of a uint8 tensor is ~40× slower than this (1000 grids: 40 ms).
+        key = (self.aoi.to(torch.int16) * L + ids.to(torch.int16)[:, None]).amin(1)  # [B, N2]
+        freshest = (key % L).long()[:, None]  # [B, 1, N2]
+        team_belief, team_aoi = self.belief.gather(1, freshest)[:, 0], self.aoi.amin(1)
         labelled = torch.zeros(B, N2, dtype=torch.uint8, device=dev).scatter_reduce(
             1, cells, (ids + 1).to(torch.uint8).expand(B, L), reduce="amax")
         shared = torch.stack([team_belief, team_aoi, labelled, vessel], 1)  # [B, 4, N2]

@@ -191,3 +191,22 @@ def test_the_readme_gifs_are_committed_small_and_decode():
         assert gif.stat().st_size <= 1_000_000, (gif.name, gif.stat().st_size)
         frames = iio.imread(gif, index=None)
         assert 2 <= len(frames) <= 101 and frames.shape[1:] == (288, 768, 3)
+
+
+def test_robot_messages_are_recorded_as_the_env_counted_them():
+    from cppomdp_rl.viz.render import Renderer, record
+
+    cfg = EnvConfig(task="muling", channel="distributed", n_robots=2, n_targets=4, robots_send="aloha").validate()
+    ep = record(cfg, "oracle", make_sender("silent", cfg), 1, 3)[0]
+    views = [s for s in ep.slots if s.robot_view >= 0]
+    clashes = [s for s in ep.slots if len(s.robots_sent) == 2]
+    assert views and clashes  # seed 3: both outcomes within one episode
+    s = views[0]
+    assert s.robots_sent == (s.robot_view,) and len(s.view_cells) == 5  # v_l = 1: own cell and 4 neighbours
+    assert s.robots[s.robot_view] in s.view_cells  # the view around the sender, where it was when it sent
+    r = Renderer(cfg, 40)
+    try:
+        assert r.caption(s) == f"slot {s.sent_at}: robot {s.robot_view}'s view"
+        assert r.caption(clashes[0]) == f"slot {clashes[0].sent_at}: collision (robot 0, robot 1)"
+    finally:
+        r.close()

@@ -15,7 +15,8 @@ three panels:
   on): the delivered block filled purple (and outlined purple on both maps), naming the sensor
   (CJCC's one sensor, or DJCC's buoy g, which owns block g); on a collision every buoy that
   transmitted is filled red with a cross (dashed red outlines on the maps) and nothing is
-  delivered;
+  delivered; with robots that send (env.robots_send), a robot's delivered view is outlined on both
+  maps in that robot's colour, and the caption names the robots that sent or collided;
 
 with "slot k / N_step" above them.
 """
@@ -72,6 +73,9 @@ class Slot:
     block: int = -1  # the block delivered from it, -1 if none
     transmitters: tuple[int, ...] = ()  # the sensors that transmitted at it
     collided: tuple[int, ...] = ()  # the sensors that transmitted into a collision
+    robots_sent: tuple[int, ...] = ()  # with robots that send: the robots that transmitted at it
+    robot_view: int = -1  # the robot whose view was delivered, -1 if none
+    view_cells: tuple[tuple[int, int], ...] = ()  # (x, y) of that view's cells
 
 
 @dataclass
@@ -96,6 +100,23 @@ def _snapshot(env: CPPOMDPEnv | TeamEnv, sent: dict) -> Slot:
     return Slot(int(env.k[0]), grid(env.map), grid(belief), grid(aoi), robots, tuple(env.vessel[0].tolist()), **sent)
 
 
+def _robot_messages(env: TeamEnv, nxt, sent: dict, before: dict) -> dict:
+    """The communication slot's outcome with robots on the channel, from the episode counters it
+    moved (`before`: their values at the slot): who of the robots sent, whose view got through, and
+    whether anyone collided (the buoys that sent then collided too)."""
+    ep = nxt.get("episode")
+    grew = lambda key: (ep.get(key)[0] - before[key]).nonzero().flatten().tolist()  # noqa: E731
+    robots, through = tuple(grew("robot_transmissions")), grew("robot_deliveries")
+    out = {**sent, "robots_sent": robots}
+    if len(robots) + len(sent["transmitters"]) >= 2:  # a collision on the shared channel
+        return {**out, "block": -1, "collided": sent["transmitters"]}
+    if through:
+        l = through[0]
+        cells = env.grid.fov_cells[env.grid.cell_id(env.pos[0, l])].unique().tolist()
+        return {**out, "robot_view": l, "view_cells": tuple((c % env.cfg.N, c // env.cfg.N) for c in cells)}
+    return out
+
+
 @torch.no_grad()
 def record(env_cfg: EnvConfig, robot, sender, episodes: int, seed: int, device: str = "cpu",
            backend: str = "auto") -> list[Episode]:
@@ -118,6 +139,7 @@ def record(env_cfg: EnvConfig, robot, sender, episodes: int, seed: int, device: 
                 td.set("_reset", torch.ones(1, 1, dtype=torch.bool, device=env.device))
                 td = env.reset(td).exclude("_reset")
             sent = {}  # the last communication slot's outcome
+            before = {key: td.get(("episode", key))[0].clone() for key in getattr(env, "send_counts", ())}
             slots = [_snapshot(env, sent)]
             while True:
                 k = int(env.k[0])
@@ -129,6 +151,9 @@ def record(env_cfg: EnvConfig, robot, sender, episodes: int, seed: int, device: 
                     sent = {"sent_at": k, "block": int(d.block[0]), "transmitters": talking,
                             "collided": tuple(d.collided[0].nonzero().flatten().tolist())}
                 td = env.step(td).get("next")
+                if k % cfg.K_p == 0 and getattr(env, "senders", None) is not None:
+                    sent = _robot_messages(env, td, sent, before)
+                before = {key: td.get(("episode", key))[0].clone() for key in getattr(env, "send_counts", ())}
                 slots.append(_snapshot(env, sent))
                 if bool(td.get("done")[0, 0]):
                     ep = td.get("episode")
@@ -205,7 +230,7 @@ class Renderer:
         for a in self.axes.values():
             a.set_xticks([])
             a.set_yticks([])
-        self.images, self.robots, self.outlines = {}, {}, {}
+        self.images, self.robots, self.outlines, self.views = {}, {}, {}, {}
         for name in ("true", "belief"):
             ax = self.axes[name]
             self.images[name] = ax.imshow(np.ones((N * SUB, N * SUB, 3)), origin="lower", animated=True,
@@ -256,8 +281,11 @@ class Renderer:
             return "oracle channel: the whole map every slot"
         if s.sent_at is None:
             return "no communication slot yet"
-        if s.collided:
-            return f"slot {s.sent_at}: collision ({', '.join(self._sensor(g) for g in s.collided)})"
+        robots = [f"robot {r}" for r in s.robots_sent]
+        if s.collided or len(robots) >= 2:
+            return f"slot {s.sent_at}: collision ({', '.join([self._sensor(g) for g in s.collided] + robots)})"
+        if s.robot_view >= 0:
+            return f"slot {s.sent_at}: robot {s.robot_view}'s view"
         if s.block >= 0:
             return f"slot {s.sent_at}: block {s.block} from {self._sensor(s.transmitters[0] if s.transmitters else 0)}"
         return f"slot {s.sent_at}: nobody transmitted"
@@ -284,6 +312,8 @@ class Renderer:
             for patch, xy in zip(self.robots[name], s.robots):
                 patch.center = xy
                 ax.draw_artist(patch)
+            for patch in self._view_patches(name, s):
+                ax.draw_artist(patch)
         ax = self.axes["channel"]
         for c, kind in marked.items():
             self.cells[c].set_facecolor(COLOURS[kind])
@@ -296,6 +326,20 @@ class Renderer:
         self.title.set_text(f"slot {s.k} / N_step {n_step}")
         fig.draw_artist(self.title)
         return np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+
+    def _view_patches(self, name: str, s: Slot) -> list:
+        """The outlines of a robot's delivered view on panel `name`, in that robot's colour (made
+        the first time a view that large is drawn: the view's size follows env.v_l)."""
+        from matplotlib.patches import Rectangle
+
+        patches = self.views.setdefault(name, [])
+        while len(patches) < len(s.view_cells):
+            patches.append(self.axes[name].add_patch(Rectangle((0, 0), 1, 1, fill=False, lw=1.6, animated=True)))
+        colour = robot_colour(max(s.robot_view, 0), self.cfg.n_robots)
+        for patch, (x, y) in zip(patches, s.view_cells):
+            patch.set_xy((x - 0.5, y - 0.5))
+            patch.set_edgecolor(colour)
+        return patches[:len(s.view_cells)]
 
     def frames(self, episode: Episode) -> np.ndarray:
         """[N_step + 1, H, W, 3] uint8."""

@@ -4,9 +4,11 @@ For each backend (the fused C++ step and the tensor step), channel and B in --si
 are stepped with `step_and_maybe_reset` (what a collector calls), --repeats windows of --seconds
 each; the median window is reported, and the best. In the same run, the same dynamics run as a
 plain per-environment Python loop (B single-grid envs stepped one after another, same backend)
-and the ratio is reported. Writes JSON.
+and the ratio is reported. `--robots 2` steps a team (TeamEnv, tensor step; muling with two
+targets a robot) and counts team slots. Writes JSON.
 
     python -m cppomdp_rl.bench.env_throughput --out bench_results/env_throughput.json
+    python -m cppomdp_rl.bench.env_throughput --robots 2 --backends torch --out bench_results/team_throughput.json
 """
 
 from __future__ import annotations
@@ -19,12 +21,15 @@ from pathlib import Path
 
 import torch
 
-from ..envs import CPPOMDPEnv, fused
+from ..envs import CPPOMDPEnv, EnvConfig, fused, make_env
 from ..machine import cpu_name
 
 
-def batched_rate(task: str, channel: str, B: int, seconds: float, device: str, backend: str = "auto") -> float:
-    env = CPPOMDPEnv(task=task, channel=channel, num_envs=B, device=device, seed=0, backend=backend)
+def batched_rate(task: str, channel: str, B: int, seconds: float, device: str, backend: str = "auto",
+                 robots: int = 1) -> float:
+    targets = {"n_targets": 2 * robots} if task == "muling" else {}
+    cfg = EnvConfig(task=task, channel=channel, n_robots=robots, **targets).validate()
+    env = make_env(cfg, num_envs=B, device=device, seed=0, backend=backend)
     td = env.reset()
     actions = [env.full_action_spec.rand() for _ in range(8)]
     steps, t0 = 0, None
@@ -66,6 +71,7 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=3, help="windows per setting; the median is reported")
     ap.add_argument("--backends", default="fused,torch")
     ap.add_argument("--device", default="cpu")
+    ap.add_argument("--robots", type=int, default=1, help="robots a grid (> 1: TeamEnv, tensor step, no loop baseline)")
     ap.add_argument("--out", default="bench_results/env_throughput.json")
     a = ap.parse_args(argv)
     sizes = [int(s) for s in a.sizes.split(",")]
@@ -73,18 +79,23 @@ def main(argv=None):
         raise ValueError(f"--seconds={a.seconds} and --repeats={a.repeats} must be > 0 and >= 1")
     for backend in a.backends.split(","):
         fused.resolve(backend, a.device)  # a bad name, or 'fused' off the CPU, fails before any work
+        if a.robots > 1 and backend == "fused":
+            raise ValueError(f"--backends {a.backends} with --robots {a.robots}: a team runs on the tensor step only")
+    EnvConfig(n_robots=a.robots).validate()  # --robots out of range fails here too
     rows = []
     for backend in a.backends.split(","):
         for channel in a.channels.split(","):
-            loop = loop_rate(a.task, channel, max(sizes), a.seconds, backend)
+            loop = loop_rate(a.task, channel, max(sizes), a.seconds, backend) if a.robots == 1 else None
             for B in sizes:
-                rates = sorted(batched_rate(a.task, channel, B, a.seconds, a.device, backend) for _ in range(a.repeats))
+                rates = sorted(batched_rate(a.task, channel, B, a.seconds, a.device, backend, a.robots)
+                               for _ in range(a.repeats))
                 rate = rates[len(rates) // 2]
-                rows.append({"backend": backend, "task": a.task, "channel": channel, "B": B,
+                rows.append({"backend": backend, "task": a.task, "channel": channel, "robots": a.robots, "B": B,
                              "robot_slots_per_s": rate, "robot_slots_per_s_best": rates[-1],
-                             "loop_robot_slots_per_s": loop, "speedup_vs_loop": rate / loop})
-                print(f"{backend:6s} {channel:12s} B={B:5d}  {rate:12,.0f} slots/s (best {rates[-1]:12,.0f})"
-                      f"   loop {loop:9,.0f}   x{rate / loop:7.1f}", flush=True)
+                             "loop_robot_slots_per_s": loop, "speedup_vs_loop": rate / loop if loop else None})
+                versus = f"   loop {loop:9,.0f}   x{rate / loop:7.1f}" if loop else ""
+                print(f"{backend:6s} {channel:12s} B={B:5d}  {rate:12,.0f} slots/s (best {rates[-1]:12,.0f}){versus}",
+                      flush=True)
     result = {
         "benchmark": "env_throughput", "device": a.device, "machine": cpu_name(),
         "cpus": os.cpu_count(), "torch_threads": torch.get_num_threads(), "torch": torch.__version__, "rows": rows,

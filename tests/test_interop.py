@@ -158,3 +158,52 @@ def test_the_robot_faces_play_a_finished_runs_learned_sender():
     assert venv.reset().shape == (4, 4, 12, 12) and venv.cfg == cfg.env
     with pytest.raises(ValueError, match="n_robots"):
         RobotEnv.from_run("experiments/results/team/cc_muling_2robots_s0")
+
+
+def test_the_sb3_reference_takes_the_runs_learner_settings():
+    from _pipeline import smoke_cfg
+
+    from cppomdp_rl.interop.sb3_reference import reference_config
+
+    cfg = smoke_cfg("cc_muling", "robot.lr=0.002", "robot.tau=0.05", "robot.updates_per_batch=2")
+    kw, b = reference_config(cfg), cfg.budget
+    assert (kw["learning_rate"], kw["tau"], kw["gradient_steps"]) == (0.002, 0.05, 2)
+    assert kw["train_freq"] == (b.frames_per_env, "step")
+    assert kw["target_update_interval"] == b.num_envs * b.frames_per_env // 2  # one soft update a gradient step
+    hard_cfg = smoke_cfg("cc_muling", "robot.target_update=hard", "robot.hard_update_period=7")
+    hard, per_update = reference_config(hard_cfg), b.num_envs * b.frames_per_env // hard_cfg.robot.updates_per_batch
+    assert hard["tau"] == 1.0 and hard["target_update_interval"] == 7 * per_update
+    with pytest.raises(ValueError, match="dueling"):
+        reference_config(smoke_cfg("cc_muling", "robot.dueling=true"))
+
+
+def test_sb3s_dqn_trains_in_a_runs_world_and_is_evaluated_as_the_run_is(smoke_run):
+    pytest.importorskip("sb3_contrib")
+    from cppomdp_rl.cli.evaluate import EvaluateConfig, run
+    from cppomdp_rl.interop.sb3_reference import SB3Robot, train_reference
+
+    run_dir, _ = smoke_run("oc_muling")
+    cfg, model, episodes = train_reference(run_dir, "sb3_dqn", train_seed=1)
+    assert episodes >= cfg.budget.robot_episodes  # stopped at the run's episode count (a batch of grids ends at once)
+    assert episodes < cfg.budget.robot_episodes + cfg.budget.num_envs
+    env = CPPOMDPEnv(cfg.env, num_envs=8, seed=3)
+    td = SB3Robot(model)(env.reset())
+    q = model.q_net(td.get(("robot", "observation")).float())
+    assert torch.equal(td.get(("robot", "action")), q.argmax(-1))  # greedy on SB3's own Q-network
+    res = run(EvaluateConfig(run_dir=str(run_dir), robot="sb3_qrdqn", n_test=16, num_envs=8, run_test_grids=True))
+    assert res["episodes"] == 16
+    same = run(EvaluateConfig(run_dir=str(run_dir), n_test=cfg.budget.n_test, num_envs=cfg.budget.eval_envs,
+                              run_test_grids=True))
+    assert same["n_step_all"] == np.load(run_dir / "n_step_test.npy").tolist()  # the run's test grids: its figures
+
+
+def test_the_sb3_reference_is_refused_where_it_does_not_fit(smoke_run):
+    from cppomdp_rl.cli.evaluate import EvaluateConfig, run
+    from cppomdp_rl.interop.sb3_reference import train_reference
+
+    with pytest.raises(ValueError, match="robot='sb3_dqn' needs run_dir"):
+        run(EvaluateConfig(robot="sb3_dqn"))
+    with pytest.raises(ValueError, match="run_test_grids=True needs run_dir"):
+        run(EvaluateConfig(run_test_grids=True))
+    with pytest.raises(ValueError, match="cjcc_muling: the SB3 reference trains a robot alone"):
+        train_reference(smoke_run("cjcc_muling")[0], "sb3_dqn", 0)

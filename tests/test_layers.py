@@ -16,8 +16,8 @@ LAYERS = (
     ("learners", ("learners",)),
     ("config", ("config",)),  # the schema of a run, which names the sim's and the learners' configs
     ("viz", ("viz",)),
-    ("interop", ("interop",)),  # the env's Gymnasium, Stable-Baselines3 and PettingZoo faces
     ("training", ("training",)),
+    ("interop", ("interop",)),  # the env's faces for other stacks; a finished run's sender, SB3 as a reference
     ("studies", ("studies",)),
     ("commands", ("cli", "bench", "__main__")),
 )

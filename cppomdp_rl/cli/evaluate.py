@@ -10,6 +10,13 @@ its last phase, on the run's own env config (`robot=belief` swaps the learned ro
 planner, to see what the learned sender's deliveries are worth to it); `out=<file.json>` also
 writes the figures as JSON.
 
+    python -m cppomdp_rl.cli.evaluate run_dir=experiments/results/reproduce/cc_muling_s0 robot=sb3_dqn train_seed=0
+
+`robot=sb3_dqn|sb3_qrdqn` with a benchmark run first trains Stable-Baselines3's DQN (sb3-contrib's
+QR-DQN) in the run's world for the run's episodes (cppomdp_rl/interop/sb3_reference.py; needs
+`pip install -e .[interop]`), then evaluates it as the run's robot would be.
+`run_test_grids=true` plays the run's own test grids (its evaluation seed) instead of `seed`'s.
+
     python -m cppomdp_rl.cli.evaluate -m +study=belief_planner
 
 runs an evaluation study (cppomdp_rl/studies/evaluation_study.py): one row per job, then its table and page.
@@ -30,8 +37,9 @@ from ..envs import EnvConfig
 from ..planners import ROBOTS, RandomRobot
 from ..senders import make_sender
 from ..studies.evaluation_study import EvaluationStudyConfig, done, row_path, write_row
-from ..training.evaluation import evaluate
+from ..training.evaluation import evaluate, evaluation_seed
 from ..training.load import load_run
+from ..interop import SB3_ROBOTS  # the names only: SB3 itself is imported when one is asked for
 from .common import check_output, run_cli
 
 
@@ -42,6 +50,8 @@ class EvaluateConfig:
     # the run's learned robot with run_dir, the oracle planner without. With run_dir, a named robot
     # plays with the run's (learned) sender.
     robot: Optional[str] = None
+    train_seed: int = 0  # robot=sb3_*: the seed SB3 trains with (its grids and its networks)
+    run_test_grids: bool = False  # with run_dir: the run's own test grids (its evaluation seed), not seed's
     sender: str = "closest"  # without run_dir: a heuristic sender name
     n_test: int = 1000
     num_envs: int = 500
@@ -73,28 +83,41 @@ def run(ec: EvaluateConfig) -> dict:
         import torch
 
         torch.set_num_threads(ec.threads)
-    if ec.robot is not None and ec.robot not in ROBOTS:
-        raise ValueError(f"robot={ec.robot!r} is invalid: must be one of {ROBOTS} (or omitted with run_dir)")
+    if ec.robot is not None and ec.robot not in ROBOTS + SB3_ROBOTS:
+        raise ValueError(f"robot={ec.robot!r} is invalid: must be one of {ROBOTS + SB3_ROBOTS} (or omitted with run_dir)")
+    if (ec.robot in SB3_ROBOTS or ec.run_test_grids) and not ec.run_dir:
+        key = "run_test_grids=True" if ec.run_test_grids else f"robot={ec.robot!r}"
+        raise ValueError(f"{key} needs run_dir= (a finished run whose world and episodes it takes)")
+    if not 0 <= ec.train_seed <= MAX_SEED:
+        raise ValueError(f"train_seed={ec.train_seed!r} is invalid: must be an integer in [0, 2**63-1]")
+    seed = ec.seed
     if ec.run_dir:
         cfg, learned, sender_for = load_run(Path(ec.run_dir), ec.device)
-        env_cfg, sender = cfg.env, sender_for(ec.seed)
+        seed = evaluation_seed(cfg.seed) if ec.run_test_grids else ec.seed
+        env_cfg, sender = cfg.env, sender_for(seed)
         name = ec.robot or "learned"
         label = f"{cfg.experiment} (learned)" if name == "learned" else f"{cfg.experiment}: {name} robot, the run's sender"
     else:
         env_cfg, name = ec.env.validate(), ec.robot or "oracle"
         sender = make_sender(ec.sender, env_cfg, seed=ec.seed)
         label = f"{name} robot, {ec.sender} sender, {env_cfg.task}/{env_cfg.channel}"
-    if name == "learned":
-        robot = learned
-    elif name == "random":
-        robot = RandomRobot(seed=ec.seed)
-    else:
-        robot = name  # a planner: evaluate() builds it on the env it plans in
     row = study_row(ec, env_cfg, name)
     if row and row[1] is not None:
         print(f"{row[0]}: already done (N_step median {row[1]['n_step_p50']:.0f}); nothing evaluated")
         return row[1]
-    res = evaluate(env_cfg, robot, sender, ec.n_test, ec.num_envs, ec.seed, ec.device, ec.env_backend)
+    if name == "learned":
+        robot = learned
+    elif name == "random":
+        robot = RandomRobot(seed=ec.seed)
+    elif name in SB3_ROBOTS:
+        from ..interop.sb3_reference import SB3Robot, train_reference
+
+        _, model, episodes = train_reference(ec.run_dir, name, ec.train_seed, ec.device)
+        robot = SB3Robot(model)
+        label = f"{cfg.experiment}: {name} trained {episodes} episodes in the run's world (train_seed={ec.train_seed})"
+    else:
+        robot = name  # a planner: evaluate() builds it on the env it plans in
+    res = evaluate(env_cfg, robot, sender, ec.n_test, ec.num_envs, seed, ec.device, ec.env_backend)
     if row:
         labels = dict(task=env_cfg.task, drift_power=env_cfg.drift_power, information=ec.study.information,
                       robot=name, variant=ec.study.variant)

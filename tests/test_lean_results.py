@@ -99,12 +99,14 @@ def test_evaluation_studies_name_runs_that_keep_their_weights():
     from omegaconf import OmegaConf
 
     for path in sorted((REPO / "conf" / "study").glob("*/*.yaml")):
-        run_dir = OmegaConf.to_container(OmegaConf.load(path)).get("run_dir")  # unresolved: ${env.task}
+        run_dir = OmegaConf.to_container(OmegaConf.load(path)).get("run_dir")  # unresolved: ${env.task}, ${train_seed}
         if run_dir is None:
             continue
         for task in ("debris", "muling"):
-            policy = REPO / run_dir.replace("${env.task}", task) / "checkpoints" / "policy.pt"
-            assert policy.is_file(), (path.name, policy)
+            for seed in ("0", "1", "2"):
+                named = run_dir.replace("${env.task}", task).replace("${train_seed}", seed)
+                policy = REPO / named / "checkpoints" / "policy.pt"
+                assert policy.is_file(), (path.name, policy)
 
 
 def test_evaluating_a_kept_run_without_weights_says_so():

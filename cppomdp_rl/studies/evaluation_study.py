@@ -102,7 +102,7 @@ def write_table(name: str, out: Path, page: Optional[Path]) -> list[dict]:
     if not rows:
         return rows
     rows.sort(key=lambda r: (r["task"], r["drift_power"], order.get(r["variant"], len(order)), r["variant"]))
-    shared = {k: v for k, v in rows[0]["_config"].items() if k in ("n_test", "num_envs", "seed")
+    shared = {k: v for k, v in rows[0]["_config"].items() if k in ("n_test", "num_envs", "seed", "run_test_grids")
               and all(r["_config"].get(k) == v for r in rows)}
     table = [{k: v for k, v in r.items() if k != "_config"} for r in rows]
     (out / "results.json").write_text(json.dumps({**shared, "rows": table}, indent=1) + "\n")

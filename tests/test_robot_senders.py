@@ -151,7 +151,7 @@ def test_a_sending_team_is_named_for_it_and_its_robots_learn_eight_actions():
 def test_news_is_a_view_that_a_teammate_gets_wrong():
     env = TeamEnv(cfg(robots_send="aloha"), num_envs=1, seed=0)
     place(env, [(5, 1), (0, 10)], targets=[(5, 2), (11, 11), (11, 10), (10, 11)])
-    news = lambda: env.senders.news(env.belief, env.map, env.pos, env._others)[0].tolist()  # noqa: E731
+    news = lambda: env.senders.news(env.belief, env.map, env.senders.views(env.pos), env._others)[0].tolist()  # noqa: E731
     assert news() == [True, False]  # robot 0 sees a target robot 1 has not; robot 1 sees empty cells only
     env.belief[0, 1] = env.map[0]  # robot 1 learns the true map
     assert news() == [False, False]

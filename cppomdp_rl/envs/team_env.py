@@ -292,8 +292,9 @@ class TeamEnv(EnvBase):
         if self.senders is not None:
             can_send = out & comm[:, None]
             robots = self.senders.sending(send_bit, can_send)
-            news = self.senders.news(self.belief, self.map, self.pos, self._others) & can_send
-            d, robot_collided, robot_delivered = self.senders.merge(d, sensor_action, comm, robots, self.pos)
+            views = self.senders.views(self.pos)  # [B, L, F]: what each robot senses at the new slot
+            news = self.senders.news(self.belief, self.map, views, self._others) & can_send
+            d, robot_collided, robot_delivered = self.senders.merge(d, sensor_action, comm, robots, views)
             for k, v in zip(RobotSenders.COUNTERS, (can_send, news, robots, robots & news, robot_delivered)):
                 self.send_counts[k] = self.send_counts[k] + v
             self.ep_deliv = self.ep_deliv + robot_delivered.any(-1)  # close_slot counts the buoys' blocks

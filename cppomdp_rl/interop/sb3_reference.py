@@ -82,11 +82,6 @@ def reference_config(cfg) -> dict:
     )
 
 
-def robot_episodes(cfg) -> int:
-    """The robot episodes a benchmark run trained on (its one robot phase)."""
-    return cfg.budget.robot_episodes
-
-
 def train_reference(run_dir, algo: str, train_seed: int, device: str = "cpu", progress: bool = False):
     """SB3's `algo` trained in the world of the benchmark run at `run_dir` (module docstring)."""
     from ..training.load import load_run
@@ -105,8 +100,9 @@ def train_reference(run_dir, algo: str, train_seed: int, device: str = "cpu", pr
                                     env_cfg=cfg.env, backend=cfg.env_backend))
     model = Algo("MlpPolicy", venv, seed=train_seed, device=device, verbose=0, **reference_config(cfg))
     r = cfg.robot
-    stop = StopAtEpisodes(robot_episodes(cfg), r.eps_init, r.eps_end, r.eps_fraction)
-    bound = (robot_episodes(cfg) + cfg.budget.num_envs) * cfg.env.K  # no episode is longer than K slots
+    episodes = cfg.budget.robot_episodes  # a benchmark run's one robot phase
+    stop = StopAtEpisodes(episodes, r.eps_init, r.eps_end, r.eps_fraction)
+    bound = (episodes + cfg.budget.num_envs) * cfg.env.K  # no episode is longer than K slots
     model.learn(total_timesteps=bound, callback=stop, progress_bar=progress)
     return cfg, model, stop.done
 

@@ -112,7 +112,7 @@ def _robot_messages(env: TeamEnv, nxt, sent: dict, before: dict) -> dict:
         return {**out, "block": -1, "collided": sent["transmitters"]}
     if through:
         l = through[0]
-        cells = env.grid.fov_cells[env.grid.cell_id(env.pos[0, l])].unique().tolist()
+        cells = env.senders.views(env.pos)[0, l].unique().tolist()
         return {**out, "robot_view": l, "view_cells": tuple((c % env.cfg.N, c // env.cfg.N) for c in cells)}
     return out
 

@@ -53,29 +53,32 @@ class RobotSenders:
         draw = torch.rand(can_send.shape, generator=self.rng, device=can_send.device)
         return (draw < self.p) & can_send
 
-    def news(self, belief: torch.Tensor, true_map: torch.Tensor, pos: torch.Tensor, others: torch.Tensor) -> torch.Tensor:
-        """[B, L] bool: the robots whose view at `pos` [B, L, 2] corrects some teammate's `belief`
+    def views(self, pos: torch.Tensor) -> torch.Tensor:
+        """[B, L, F] the cell ids each robot at `pos` [B, L, 2] senses, and would send."""
+        return self.grid.fov_cells[self.grid.cell_id(pos)]
+
+    def news(self, belief: torch.Tensor, true_map: torch.Tensor, views: torch.Tensor, others: torch.Tensor) -> torch.Tensor:
+        """[B, L] bool: the robots whose `views` [B, L, F] correct some teammate's `belief`
         [B, L, N*N] (from the slot before) on `true_map` [B, N*N]: a cell it believes wrong, other
         than an empty cell it has never seen (a target or a wall it does not know, or one that has
         moved). `others` [L, L] marks the pairs of distinct robots. What makes a message worth sending."""
-        B, L = pos.shape[:2]
-        views = self.grid.fov_cells[self.grid.cell_id(pos)].flatten(1)  # [B, L*F]: robot l's view cells
+        B, L = views.shape[:2]
+        views = views.flatten(1)  # [B, L*F]: robot l's view cells
         held = belief.gather(2, views[:, None].expand(B, L, -1))  # [B, m, L*F]: robot m's belief there
         truth = true_map.gather(1, views)[:, None]
         wrong = (held != truth) & ~((held == UNKNOWN) & (truth == FREE))
         return (wrong.view(B, L, L, -1).any(-1) & others).any(1)  # [B, m, l] → any teammate m
 
     def merge(self, d: Delivery, sensor_action: torch.Tensor, comm: torch.Tensor, robots: torch.Tensor,
-              pos: torch.Tensor) -> tuple[Delivery, torch.Tensor, torch.Tensor]:
+              views: torch.Tensor) -> tuple[Delivery, torch.Tensor, torch.Tensor]:
         """The slot's delivery with the robots' transmissions `robots` [B, L] on the same collision
-        channel, from robot positions `pos` [B, L, 2] at the new slot. Returns (delivery, robots that
+        channel, of their `views` [B, L, F] at the new slot. Returns (delivery, robots that
         collided [B, L], the robot whose view was delivered [B, L] one-hot or all False)."""
         buoys = self.channel.transmitting(sensor_action) & comm[:, None]  # [B, G]
         n_buoys, n_robots = buoys.sum(-1), robots.sum(-1)
         n_all = n_buoys + n_robots
         alone = n_all == 1
         buoy_alone, robot_alone = alone & (n_buoys == 1), alone & (n_robots == 1)
-        views = self.grid.fov_cells[self.grid.cell_id(pos)]  # [B, L, F]
         sender = robots.to(torch.uint8).argmax(-1)  # the lone robot where robot_alone
         view = views.gather(1, sender[:, None, None].expand(-1, 1, views.shape[-1]))[:, 0]  # [B, F]
         cells = torch.cat([torch.where(buoy_alone[:, None], d.cells, -1),

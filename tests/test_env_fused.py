@@ -18,6 +18,7 @@ from cppomdp_rl.envs import fused
 OPTIONS = {
     "spec": {},
     "all_extras": {"retreat_penalty": True, "sigma_schedule": "progress", "targets_left_in_obs": True},
+    "chi_executed": {"chi_move": "executed", "retreat_penalty": True},
     # N = 9: the runtime-N path of step.cpp (N = 12 is compiled as a constant)
     "small": {"N": 9, "robot_cell_stays_free": False, "K": 30, "K_p": 3, "aoi_cap": 7, "eta": 0.5, "v_l": 2.0},
 }

@@ -285,6 +285,21 @@ def test_retreat_penalty_makes_back_and_forth_worthless(task):
         assert env.pos.tolist() == [[5, 0] if task == "debris" else [5, 5]]
 
 
+@pytest.mark.parametrize("chi_move,paid", [("attempted", SIGMA), ("executed", 0.0)])
+def test_chi_move_decides_whether_a_blocked_push_toward_an_opening_pays(chi_move, paid):
+    """The robot stands in the first wall's lower row (its cell stays free after the opening
+    drifted from 7 to 9) and pushes right, toward the opening, into a wall cell: it stays. The
+    paper's χ judges the attempted move and pays σ; env.chi_move=executed pays nothing."""
+    env, td = debris((7, 1), [9, 0, 0])
+    env.cfg.chi_move = chi_move
+    assert at(env, 8, 1) == OBSTACLE
+    out, td = do_step(env, td, RIGHT)
+    assert env.pos.tolist() == [[7, 1]] and reward(out) == pytest.approx(paid)
+    env.pos = torch.tensor([[7, 0]])  # below the wall: the same push toward the opening moves, σ either way
+    out, _ = do_step(env, td, RIGHT)
+    assert env.pos.tolist() == [[8, 0]] and reward(out) == pytest.approx(SIGMA)
+
+
 def test_retreat_penalty_does_not_charge_a_blocked_move():
     env, td = debris((4, 0), [7, 0, 0])
     env.cfg.retreat_penalty = True

@@ -60,6 +60,11 @@ def test_one_robot_is_the_single_robot_env_slot_for_slot(task, channel):
     assert sum(n < cfg.K for n in n_steps) > len(n_steps) // 2  # the planner succeeds: docking is exercised
 
 
+def test_one_robot_with_chi_on_the_executed_move_is_the_single_robot_env():
+    cfg = EnvConfig(task="debris", channel="centralized", retreat_penalty=True, chi_move="executed").validate()
+    lockstep(cfg, "torch", B=32, episodes=64)
+
+
 @pytest.mark.parametrize("link", [{"model": "erasure", "p": 0.3},
                                   {"model": "gilbert_elliott", "p_gb": 0.2, "p_bg": 0.5, "delay": 2},
                                   {"delay": 3}], ids=("erasure", "gilbert_elliott_delayed", "delayed"))

@@ -38,6 +38,7 @@ LATER_DEFAULTS["env.n_robots"] = 1
 LATER_DEFAULTS["env.robots_send"] = "never"
 LATER_DEFAULTS["env.robot_send_p"] = 0.5
 LATER_DEFAULTS["env.delivery"] = "broadcast"
+LATER_DEFAULTS["env.chi_move"] = "attempted"
 # Keys that a run's identity hashed before they left its config, at the value every run without them
 # had: study.summary was part of the run's config until the study section moved out of it.
 RETIRED = {"study.summary": None}

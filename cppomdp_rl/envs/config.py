@@ -16,6 +16,7 @@ from .grid import drift_cdf
 from .scenarios import SCENARIOS
 
 SIGMA_SCHEDULES = ("constant", "progress")
+CHI_MOVES = ("attempted", "executed")  # env.chi_move
 # Rewards and penalties are float32 in the env and the DQN targets: bounded far below overflow.
 MAX_REWARD = 1e6
 MAX_DRIFT_POWER = 100.0
@@ -40,6 +41,9 @@ class EnvConfig:
     # −σ for a move whose reverse would earn σ (χ of the way back), so a back-and-forth pair nets 0.
     # Not in the paper (off = SPEC): its σ pays a robot that steps toward a goal and back forever.
     retreat_penalty: bool = False
+    # Which move χ judges: "attempted" (the paper's χ(s, a), so a blocked push toward a debris opening
+    # earns σ: docs/model.md) or "executed" (σ only for a move that happened).
+    chi_move: str = "attempted"
     eta: float = 1.0  # collision penalty per colliding transmitter
     # The vessel's cell in the observation holds 1 + the targets still to visit instead of 1. Not in
     # the paper (off = SPEC): without it a memoryless robot that sees no target cannot tell "search"
@@ -108,6 +112,7 @@ class EnvConfig:
         need(self.task in SCENARIOS, "task", f"one of {tuple(SCENARIOS)}")
         need(self.channel in CHANNELS, "channel", f"one of {tuple(CHANNELS)}")
         need(self.sigma_schedule in SIGMA_SCHEDULES, "sigma_schedule", f"one of {SIGMA_SCHEDULES}")
+        need(self.chi_move in CHI_MOVES, "chi_move", f"one of {CHI_MOVES}")
         need(isinstance(self.blocks_per_side, int) and self.blocks_per_side >= 1, "blocks_per_side", "an integer >= 1")
         need(
             isinstance(self.N, int) and self.N >= 2 * self.blocks_per_side and self.N % self.blocks_per_side == 0,

@@ -386,6 +386,8 @@ class CPPOMDPEnv(EnvBase):
         entering = torch.where(inside, entering, torch.zeros_like(entering))  # UNKNOWN off the map
         chi = self.scenario.progress(self.pos, attempted, action, self.vessel, entering)
         moved = live & inside & (entering != OBSTACLE)
+        if cfg.chi_move == "executed":
+            chi = chi & moved
         chi_net = chi.float()
         if cfg.retreat_penalty:  # χ of the reverse move from the new cell, in the same slot-k state
             here = self.map.gather(1, grid.cell_id(self.pos)[:, None]).squeeze(1)
@@ -445,7 +447,8 @@ class CPPOMDPEnv(EnvBase):
             self.window_collided, self.map, self.obs, a["wall_of_row"], a["openings"], a["walls"], a["targets"],
             a["active"], self.grid.fov_cells, self.grid.block_cells, cfg.N, cfg.K, cfg.K_p, a["task"], a["T"],
             a["channel"], cfg.blocks_per_side, cfg.aoi_max, cfg.targets_left_in_obs, cfg.robot_cell_stays_free,
-            cfg.retreat_penalty, cfg.sigma_schedule == "progress", cfg.rho, cfg.sigma, cfg.eta)
+            cfg.retreat_penalty, cfg.chi_move == "executed", cfg.sigma_schedule == "progress", cfg.rho, cfg.sigma,
+            cfg.eta)
         if self.record_heatmaps:
             self.heat_visits += torch.bincount(self.grid.cell_id(self.pos[live]), minlength=cfg.N**2)
             self._count_deliveries(sent_from, block)

@@ -262,6 +262,8 @@ class TeamEnv(EnvBase):
         chi = self.scenario.progress(self.pos, attempted, action, self.vessel, entering)
         can_move = out & inside & (entering != OBSTACLE)
         moved = can_move & ~self._blocked_by_robots(attempted, can_move)
+        if cfg.chi_move == "executed":
+            chi = chi & moved
         chi_net = chi.float()
         if cfg.retreat_penalty:  # χ of the reverse move from the new cell, in the same slot-k state
             here = self.map.gather(1, grid.cell_id(self.pos))

@@ -204,7 +204,7 @@ void move_loop(const at::Tensor& action, at::Tensor& pos, const at::Tensor& vess
                const at::Tensor& wall_of_row, const at::Tensor& openings, const at::Tensor& targets,
                at::Tensor& active, at::Tensor& reward, at::Tensor& live_out, at::Tensor& comm_out,
                at::Tensor& success_out, at::Tensor& k_out, at::Tensor& drift_out, int64_t N, int64_t K_p,
-               int64_t task, int64_t T, bool retreat_penalty, bool sigma_progress, double rho_d,
+               int64_t task, int64_t T, bool retreat_penalty, bool chi_executed, bool sigma_progress, double rho_d,
                double sigma_d) {
   const Geometry g{N, task, T};
   const int64_t B = pos.size(0), N2 = N * N;
@@ -238,7 +238,7 @@ void move_loop(const at::Tensor& action, at::Tensor& pos, const at::Tensor& vess
       bool* ab = av ? av + b * T : nullptr;
       const Progress chi{g, wor, op ? op + 3 * b : nullptr, tg ? tg + 2 * T * b : nullptr, ab};
       const bool moved = live && inside && entering != OBSTACLE;
-      float chi_net = chi(px, py, ax, ay, a, vx, vy, entering) ? 1.0f : 0.0f;
+      float chi_net = (moved || !chi_executed) && chi(px, py, ax, ay, a, vx, vy, entering) ? 1.0f : 0.0f;
       if (retreat_penalty && moved && chi(ax, ay, px, py, a ^ 1, vx, vy, mb[g.cell(px, py)])) chi_net -= 1.0f;
       const int64_t nx = moved ? ax : px, ny = moved ? ay : py;
       p[2 * b] = nx;
@@ -524,14 +524,15 @@ std::vector<at::Tensor> fused_step(
     const at::Tensor& wall_of_row, at::Tensor& openings, at::Tensor& walls, at::Tensor& targets, at::Tensor& active,
     const at::Tensor& fov_cells, const at::Tensor& block_cells, int64_t N, int64_t K, int64_t K_p, int64_t task,
     int64_t T, int64_t channel, int64_t blocks_per_side, int64_t cap, bool targets_left_in_obs,
-    bool robot_cell_stays_free, bool retreat_penalty, bool sigma_progress, double rho, double sigma, double eta) {
+    bool robot_cell_stays_free, bool retreat_penalty, bool chi_executed, bool sigma_progress, double rho, double sigma,
+    double eta) {
   const int64_t B = pos.size(0), G = obs_prev.size(1);
   const auto flags = at::TensorOptions().dtype(at::kBool);
   at::Tensor reward = at::empty({B, 1}, at::kFloat), k_new = at::empty_like(k);
   at::Tensor live = at::empty({B}, flags), comm = at::empty({B}, flags), success = at::empty({B}, flags);
   at::Tensor drift = at::empty({B}, flags);
   move_loop(action, pos, vessel, k, terminated, truncated, map, wall_of_row, openings, targets, active, reward, live,
-            comm, success, k_new, drift, N, K_p, task, T, retreat_penalty, sigma_progress, rho, sigma);
+            comm, success, k_new, drift, N, K_p, task, T, retreat_penalty, chi_executed, sigma_progress, rho, sigma);
   at::Tensor u = Draws(generator).rand(count(drift), moving_per_grid(task, T));  // as Scenario.drift
   at::Tensor sensor_reward = at::empty({B, G, 1}, at::kFloat), obs = at::empty_like(obs_prev);
   at::Tensor term_o = at::empty_like(terminated), trunc_o = at::empty_like(truncated);

@@ -32,8 +32,9 @@ test: $(STAMP)  # unit and quick integration tests
 test-all: $(STAMP) $(INTEROP)  # every test, every tier (what CI runs), the interop faces' too
 	$(PY) -m pytest tests
 
-bench: $(STAMP)
+bench: $(STAMP) $(INTEROP)
 	$(PY) -m cppomdp_rl.bench.env_throughput --out bench_results/env_throughput.json
+	$(PY) -m cppomdp_rl.bench.vec_env --out bench_results/vec_env.json
 	$(PY) -m cppomdp_rl.bench.training --out bench_results/training.json
 	$(PY) -m cppomdp_rl.bench.training --budget paper --batches 12 --out bench_results/training_paper.json
 	$(PY) -m cppomdp_rl.bench.sensor_learners --out bench_results/sensor_learners.json

@@ -4,6 +4,7 @@ which `make test-all` installs): without them these tests are skipped."""
 
 from __future__ import annotations
 
+import json
 import numpy as np
 import pytest
 import torch
@@ -13,14 +14,14 @@ pytest.importorskip("gymnasium")
 pytest.importorskip("pettingzoo")
 pytest.importorskip("stable_baselines3")
 
+from _helpers import TASK_CHANNELS  # noqa: E402
 from cppomdp_rl.envs import CPPOMDPEnv, EnvConfig  # noqa: E402
 from cppomdp_rl.interop.gymnasium_env import RobotEnv  # noqa: E402
 from cppomdp_rl.interop.pettingzoo_env import CPPOMDPParallelEnv  # noqa: E402
 from cppomdp_rl.interop.sb3_vec_env import CPPOMDPVecEnv  # noqa: E402
 from cppomdp_rl.senders import make_sender  # noqa: E402
 
-SETTINGS = [dict(task="debris", channel="distributed"), dict(task="muling", channel="centralized"),
-            dict(task="muling", channel="oracle")]
+SETTINGS = [dict(task=task, channel=channel) for task, channel in TASK_CHANNELS]  # both tasks, every channel
 SENDER = {"distributed": "aloha", "centralized": "closest", "oracle": "silent"}
 
 
@@ -207,3 +208,21 @@ def test_the_sb3_reference_is_refused_where_it_does_not_fit(smoke_run):
         run(EvaluateConfig(run_test_grids=True))
     with pytest.raises(ValueError, match="cjcc_muling: the SB3 reference trains a robot alone"):
         train_reference(smoke_run("cjcc_muling")[0], "sb3_dqn", 0)
+
+
+def test_vec_env_bench_pairs_the_two_faces_and_refuses_a_bad_setting_before_any_work(tmp_path):
+    from cppomdp_rl.bench.vec_env import main as bench
+
+    out = tmp_path / "vec.json"
+    bench(["--settings", "muling:centralized:closest", "--sizes", "8", "--seconds", "0.02", "--repeats", "3",
+           "--out", str(out)])
+    (row,) = json.loads(out.read_text())["rows"]
+    assert {len(w) for w in row["windows"].values()} == {3} and row["B"] == 8
+    assert row["native_slots_per_s"] == sorted(row["windows"]["native"])[1] > 0
+    assert row["vec_env_fraction"] == row["vec_env_slots_per_s"] / row["native_slots_per_s"]
+    bad = tmp_path / "bad.json"
+    with pytest.raises(ValueError, match="task:channel:sender"):
+        bench(["--settings", "muling:centralized", "--out", str(bad)])
+    with pytest.raises(ValueError, match="'oracle'"):  # the closest block on a channel without blocks
+        bench(["--settings", "muling:oracle:closest", "--out", str(bad)])
+    assert not bad.exists()

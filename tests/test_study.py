@@ -10,7 +10,7 @@ import pytest
 from _pipeline import cli, compose_cfg, tree_digest
 
 from cppomdp_rl.studies.training_study import disagreement, plan, study_setting
-from cppomdp_rl.studies.page import study_page
+from cppomdp_rl.studies.page import robot_sending_cells, study_page
 
 REPO = Path(__file__).resolve().parent.parent
 STUDIES = sorted(p.stem for p in (REPO / "conf" / "study").glob("*.yaml")  # training studies (evaluation
@@ -104,6 +104,13 @@ def one_run_per_variant(study: str) -> bool:
     """A study of unrelated runs sweeps its variant files (glob); a cartesian one may sweep them
     beside other keys (djcc_team: learner variants × experiments × seeds)."""
     return str(sweep_params(study).get(f"+study/{variant_group(study)}", "")).startswith("glob(")
+
+
+def test_robot_sending_cells_average_the_robots_and_dash_what_is_unknown():
+    ev = {"robot_transmissions_mean": [1.0, 2.0], "robot_deliveries_mean": [0.5, 0.25],
+          "robot_send_rate_with_news": [0.1, 0.3], "robot_send_rate_without_news": [0.05, None]}
+    assert robot_sending_cells(ev) == "1.50 (0.38) | 20.0% / — | "
+    assert robot_sending_cells({}) == "— | — | "  # a run whose robots do not send
 
 
 @pytest.mark.parametrize("study", [s for s in STUDIES if (REPO / "conf" / "study" / s).is_dir()])

@@ -96,10 +96,14 @@ def study_page(name: str, root: Path, page: Path) -> str:
         lines[-1] += "---|---|"
     results = [json.loads(path.read_text()) for path in runs]
     follows = [delivered_by_robot_block(r["evaluation"], path.parent) for path, r in zip(runs, results)]
-    show_follows = any(f is not None for f in follows)
+    show_follows = any(f is not None and f["robot_block_share"] is not None for f in follows)
     if show_follows:  # whether the delivered block follows the robot, where known
         lines[-2] = lines[-2].replace(" most-sent block |", " most-sent block | robot's own block / information on it |")
         lines[-1] += "---|"
+    sending = any("robot_transmissions_mean" in r["evaluation"] for r in results)
+    if sending:  # a team's robots that send (envs/channels/robot_senders.py), mean over the robots
+        lines[-2] = lines[-2][:-len(" train min |")] + " robot messages / episode (delivered) | send rate with / without news | train min |"
+        lines[-1] += "---|---|"
     repeats = any("block_repeat_rate" in r["evaluation"] for r in results)
     if repeats:  # the centralized sender's repeats (cppomdp_rl/training/evaluation.py), where a run has them
         lines[-2] = lines[-2][:-len(" train min |")] + " block repeats | train min |"
@@ -126,6 +130,7 @@ def study_page(name: str, root: Path, page: Path) -> str:
             f"{ev['collisions_per_comm_slot']:.3f} | {most_sent(ev)} | "
             + (follows_cell(follow) if show_follows else "")
             + (q_gap_cells(path.parent / "q_gap.json") if q_gap else "")
+            + (robot_sending_cells(ev) if sending else "")
             + (f"{ev['block_repeat_rate']:.1%} | " if "block_repeat_rate" in ev else "— | " if repeats else "")
             + f"{r['train_wall_s'] / 60:.1f} |")
     several = {key: dirs for key, dirs in groups.items() if len(dirs) > 1}
@@ -182,6 +187,18 @@ def follows_cell(d: dict | None) -> str:
         return "— | "
     share, info = d["robot_block_share"], d["robot_block_information"]
     return f"{'—' if share is None else f'{share:.0%}'} / {'—' if info is None else f'{info:.2f}'} | "
+
+
+def robot_sending_cells(ev: dict) -> str:
+    """A team's messages per episode (delivered) and its send rates on slots with and without news,
+    each the mean over the robots; dashes for a run whose robots do not send."""
+    if "robot_transmissions_mean" not in ev:
+        return "— | — | "
+    mean = lambda key: sum(ev[key]) / len(ev[key])  # noqa: E731
+    rates = [None if any(v is None for v in ev[k]) else mean(k)
+             for k in ("robot_send_rate_with_news", "robot_send_rate_without_news")]
+    return (f"{mean('robot_transmissions_mean'):.2f} ({mean('robot_deliveries_mean'):.2f}) | "
+            + " / ".join("—" if r is None else f"{r:.1%}" for r in rates) + " | ")
 
 
 def q_gap_cells(path: Path) -> str:

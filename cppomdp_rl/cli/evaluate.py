@@ -112,7 +112,7 @@ def run(ec: EvaluateConfig) -> dict:
     elif name in SB3_ROBOTS:
         from ..interop.sb3_reference import SB3Robot, train_reference
 
-        _, model, episodes = train_reference(ec.run_dir, name, ec.train_seed, ec.device)
+        _, model, episodes = train_reference(ec.run_dir, name, ec.train_seed, ec.device, loaded=(cfg, sender_for))
         robot = SB3Robot(model)
         label = f"{cfg.experiment}: {name} trained {episodes} episodes in the run's world (train_seed={ec.train_seed})"
     else:

@@ -82,13 +82,18 @@ def reference_config(cfg) -> dict:
     )
 
 
-def train_reference(run_dir, algo: str, train_seed: int, device: str = "cpu", progress: bool = False):
-    """SB3's `algo` trained in the world of the benchmark run at `run_dir` (module docstring)."""
+def train_reference(run_dir, algo: str, train_seed: int, device: str = "cpu", progress: bool = False,
+                    loaded: tuple | None = None):
+    """SB3's `algo` trained in the world of the benchmark run at `run_dir` (module docstring).
+    `loaded`: the run's (config, sender factory) where the caller has already read it (load_run)."""
     from ..training.load import load_run
 
     if algo not in SB3_ROBOTS:
         raise ValueError(f"robot={algo!r} is not an SB3 reference: one of {SB3_ROBOTS}")
-    cfg, _, senders = load_run(Path(run_dir), device)
+    if loaded is None:
+        cfg, _, senders = load_run(Path(run_dir), device)
+    else:
+        cfg, senders = loaded
     if cfg.env.n_robots != 1 or cfg.strategy.learn_sensors:
         raise ValueError(f"run_dir={str(run_dir)!r} is {cfg.experiment}: the SB3 reference trains a robot alone with a "
                          "fixed sender (a benchmark run of one robot: OC, CC, RC, NC)")

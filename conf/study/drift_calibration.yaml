@@ -16,6 +16,7 @@ study:
   name: drift_calibration
   run: ${experiment}_s${seed}
   summary: cppomdp_rl.studies.reproduction:summarize
+  keep_policies: false  # results only (docs/results_policy.md)
 budget:
   planner_n_test: ${seed0_else:${seed},0,1000}  # the oracle planner on N_test episodes at seed 0
 env:

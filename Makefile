@@ -39,9 +39,9 @@ bench: $(STAMP) $(INTEROP)
 	$(PY) -m cppomdp_rl.bench.training --budget paper --batches 12 --out bench_results/training_paper.json
 	$(PY) -m cppomdp_rl.bench.sensor_learners --out bench_results/sensor_learners.json
 
-reproduce: $(STAMP)  # conf/study/reproduce_hour.yaml: CJCC and DJCC at 3 seeds, then the benchmarks at seed 0
-	$(PY) -m cppomdp_rl -m +study=reproduce_hour hydra/launcher=local_parallel
-	$(PY) -m cppomdp_rl -m +study=reproduce_hour hydra/launcher=local_parallel \
+reproduce: $(STAMP)  # conf/study/reproduce_hour2.yaml: CJCC and DJCC at 3 seeds, then the benchmarks at seed 0
+	$(PY) -m cppomdp_rl -m +study=reproduce_hour2 hydra/launcher=local_parallel
+	$(PY) -m cppomdp_rl -m +study=reproduce_hour2 hydra/launcher=local_parallel \
 	  '+study/reproduce=oc_muling,oc_debris,cc_muling,cc_debris,rc_muling,rc_debris' seed=0
 
 clean:

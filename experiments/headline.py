@@ -3,7 +3,8 @@ reproduction's budget, and the belief planner with the same information.
 
     python experiments/headline.py [--check]
 
-Reads only committed files: experiments/results/reproduce_hour/*/ (budget=hour, `make reproduce`),
+Reads only committed files: experiments/results/reproduce_hour2/*/ (budget=hour2, `make reproduce`),
+experiments/results/reproduce_hour/*/ (budget=hour, the paper's DQN in the hour),
 experiments/results/reproduce/*/ (budget=laptop), experiments/results/paper_budget/*/
 (budget=paper) and experiments/results/belief_planner/results.json. Writes docs/results/headline.md
 (every column) and into README.md, between the `<!-- headline:start -->` and
@@ -41,10 +42,11 @@ TARGETS_START, TARGETS_END = "<!-- targets:start -->", "<!-- targets:end -->"
 # djcc_team.
 TEAM_SOURCES = (("reproduce", "djcc_*"), ("djcc_exploration", "aloha_explore_eps0.2-0.01"), ("djcc_team", "djcc_*"))
 # (column, the study whose kept runs fill it, the command that trains them)
-BUDGETS = (("hour budget", "reproduce_hour", "`make reproduce`"),
+BUDGETS = (("hour2 budget", "reproduce_hour2", "`make reproduce`"),
+           ("hour budget", "reproduce_hour", "`+study=reproduce_hour`"),
            ("laptop budget", "reproduce", "`+study=reproduce`"),
            ("Table II budget", "paper_budget", "`+study=paper_budget`"))
-README_LEAVES_OUT = ("laptop budget",)  # README's table: within its size; docs/results/headline.md has all
+README_LEAVES_OUT = ("hour budget", "laptop budget",)  # README's table: within its size; docs/results/headline.md has all
 
 
 def kept_runs(runs: Path, setting: str) -> list[Path]:

@@ -90,6 +90,7 @@ def test_out_of_range_value_exits_2_naming_the_key(override, tmp_path):
 @pytest.mark.parametrize("override,key", [
     ("sensors.gamma=1.5", "sensors.gamma"), ("budget.num_envs=0", "budget.num_envs"),
     ("budget.sensor_episodes=-1", "budget.sensor_episodes"), ("env.N=7", "env.N"),
+    ("budget.final_robot_episodes=-1", "budget.final_robot_episodes"),
     ("strategy.aloha_p=2", "strategy.aloha_p"), ("strategy.name=xx", "strategy.name"), ("device=tpu", "device"),
     ("robot.eps_end=0.95", "robot.eps_init"), ("robot.buffer_size=8", "robot.buffer_size"),
     ("env.channel=oracle", "env.channel"),  # DJCC's strategy binds its channel (cppomdp_rl/config/strategies.py)

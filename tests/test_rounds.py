@@ -10,7 +10,7 @@ from _pipeline import smoke_cfg
 from cppomdp_rl.envs import CPPOMDPEnv, EnvConfig
 from cppomdp_rl.envs.sensor_decision_env import SensorDecisionEnv
 from cppomdp_rl.senders import Aloha, ClosestBlock
-from cppomdp_rl.training.rounds import Phase, schedule
+from cppomdp_rl.training.rounds import Phase, phases_of, schedule
 from cppomdp_rl.training.trainer import Trainer
 
 
@@ -35,6 +35,17 @@ def test_schedule_jcc_length_and_alternation(n_rounds):
     assert [p.group for p in got] == ["robot", "sensors"] * n_rounds + ["robot"]
     assert [p.episodes for p in got] == [7, 3] * n_rounds + [7]
     assert got[-1].round == n_rounds + 1
+
+
+def test_schedule_final_robot_phase_has_its_own_episodes():
+    got = schedule(True, 1, robot_episodes=100, sensor_episodes=50, final_robot_episodes=30)
+    assert [(p.group, p.episodes) for p in got] == [("robot", 100), ("sensors", 50), ("robot", 30)]
+    assert schedule(False, 1, 100, 50, final_robot_episodes=30) == [Phase(0, 1, "robot", 100, "heuristic")]
+
+
+def test_phases_of_reads_the_budget():
+    cfg = smoke_cfg("cjcc_debris", "budget.final_robot_episodes=7")
+    assert [p.episodes for p in phases_of(cfg)] == [cfg.budget.robot_episodes, cfg.budget.sensor_episodes, 7]
 
 
 def test_schedule_nc_is_one_robot_phase():

@@ -265,14 +265,13 @@ def budget_rows(budget: str, task: str, batches: int, every: int, backend: str, 
         print(f"{name:18s}: {r['robot_slots_per_s']:9,.0f} robot slots/s {r['episodes_per_s']:7.1f} episodes/s  "
               f"{r['fraction_of_ceiling']:.0%} of the network-only ceiling, {r['achieved_gflops']:.1f} GFLOP/s "
               f"({r['fraction_of_peak']:.0%} of the {cfg.precision} GEMM peak)", flush=True)
-    from ..training.rounds import schedule
+    from ..training.rounds import phases_of
 
     projected = {}
     for strategy in PAPER_STRATEGIES:  # Table II's settings
         cfg = budget_config(budget, strategy, task, precision)
-        b = cfg.budget
         sensor_type = "DJCC sensor phase" if CHANNELS[cfg.env.channel].collides else "CJCC sensor phase"
-        phases = schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes)
+        phases = phases_of(cfg)
         seconds = sum(p.episodes / rate["robot phase" if p.group == "robot" else sensor_type] for p in phases)
         projected[strategy] = {"minutes": seconds / 60, "episodes": sum(p.episodes for p in phases)}
         print(f"projected {strategy}_{task} at budget={budget}: {seconds / 60:6.1f} min (upper bound)", flush=True)

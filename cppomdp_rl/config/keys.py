@@ -34,6 +34,7 @@ LATER_DEFAULTS = {f"{g}.{k}": v for g in ("robot", "sensors")
                                ("team_network", "shared"))}
 LATER_DEFAULTS["compile"] = False
 LATER_DEFAULTS["budget.curve_n_test"] = 0
+LATER_DEFAULTS["budget.final_robot_episodes"] = 0
 LATER_DEFAULTS["env.n_robots"] = 1
 LATER_DEFAULTS["env.robots_send"] = "never"
 LATER_DEFAULTS["env.robot_send_p"] = 0.5

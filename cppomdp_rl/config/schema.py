@@ -46,6 +46,10 @@ class BudgetConfig:
     name: str = "fast"
     robot_episodes: int = 1_500  # N_train^l per robot phase
     sensor_episodes: int = 750  # N_train^g per sensor phase
+    # JCC's final robot phase, after the last sensor phase: 0 means robot_episodes (the paper's
+    # rounds). Fewer suit a short budget: that robot starts trained and only adapts to the learned
+    # sensors.
+    final_robot_episodes: int = 0
     n_rounds: int = 2  # N_round
     n_test: int = 2_000  # N_test greedy test episodes
     planner_n_test: int = 0  # test episodes of the oracle planner's reference row; 0 means n_test
@@ -201,6 +205,8 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     for key in ("sensor_num_envs", "sensor_frames_per_env"):
         need(getattr(b, key) >= 0, f"budget.{key}", getattr(b, key), ">= 0 (0 means the robot phase's value)")
     need(b.sensor_episodes >= 0, "budget.sensor_episodes", b.sensor_episodes, ">= 0")
+    need(b.final_robot_episodes >= 0, "budget.final_robot_episodes", b.final_robot_episodes,
+         ">= 0 (0 means robot_episodes)")
     need(b.n_rounds >= 1, "budget.n_rounds", b.n_rounds, ">= 1")
     need(isinstance(cfg.seed, int) and 0 <= cfg.seed <= MAX_SEED, "seed", cfg.seed, "an integer in [0, 2**63-1]")
     check_device(cfg.device)

@@ -23,7 +23,7 @@ import shutil
 from pathlib import Path
 
 from . import checkpoint
-from .rounds import schedule
+from .rounds import phases_of
 from .run import CONFIG_FILE, load_run_config
 from .trainer import PHASE_START, without_buffers
 
@@ -33,8 +33,7 @@ LAST = Path("checkpoints") / "last.pt"
 def dropped_transitions(state: dict, cfg) -> list[str]:
     """The groups whose buffer the run would sample again: the training group inside its phase,
     and any group that keeps its buffer across phases (`clear_buffer_each_phase: false`)."""
-    b = cfg.budget
-    phases = schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes)
+    phases = phases_of(cfg)
     i, done = state["phase_index"], state["phase_episodes"]
     inside = phases[i].group if i < len(phases) and 0 < done < phases[i].episodes else None
     return [g for g in state["learners"]

@@ -10,7 +10,7 @@ import torch
 from ..config import strategy_of
 from ..learners import greedy_policy
 from . import checkpoint
-from .rounds import schedule
+from .rounds import phases_of
 from .run import load_run_config
 
 
@@ -31,8 +31,7 @@ def load_run(run_dir: Path, device: str = "cpu"):
         policies = {g: greedy_policy(g, getattr(cfg, g), cfg.env, device, cfg.precision) for g in groups}
     for g, policy in policies.items():
         policy.load_state_dict(state[g])
-    b = cfg.budget
-    last = schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes)[-1]
+    last = phases_of(cfg)[-1]
     strategy = strategy_of(cfg)
     return cfg, policies["robot"], lambda seed: strategy.sender_for(last, policies, cfg, seed)
 

@@ -25,12 +25,21 @@ class Phase:
         return f"r{self.round}_{self.group}"
 
 
-def schedule(learn_sensors: bool, n_rounds: int, robot_episodes: int, sensor_episodes: int) -> list[Phase]:
+def schedule(learn_sensors: bool, n_rounds: int, robot_episodes: int, sensor_episodes: int,
+             final_robot_episodes: int = 0) -> list[Phase]:
+    """The phases in order; the final robot phase of JCC has `final_robot_episodes` (0: robot_episodes)."""
     if not learn_sensors:
         return [Phase(0, 1, "robot", robot_episodes, "heuristic")]
     phases: list[Phase] = []
     for r in range(1, n_rounds + 1):
         phases.append(Phase(len(phases), r, "robot", robot_episodes, "heuristic" if r == 1 else "learned"))
         phases.append(Phase(len(phases), r, "sensors", sensor_episodes, "learned"))
-    phases.append(Phase(len(phases), n_rounds + 1, "robot", robot_episodes, "learned"))
+    phases.append(Phase(len(phases), n_rounds + 1, "robot", final_robot_episodes or robot_episodes, "learned"))
     return phases
+
+
+def phases_of(cfg) -> list[Phase]:
+    """The schedule of a validated TrainConfig: its strategy and its budget."""
+    b = cfg.budget
+    return schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes,
+                    b.final_robot_episodes)

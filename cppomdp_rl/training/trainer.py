@@ -30,7 +30,7 @@ from ..learners import Learner, make_learner
 from ..machine import resolve_precision
 from . import checkpoint, demonstrations
 from .evaluation import evaluate, evaluation_seed
-from .rounds import Phase, schedule
+from .rounds import Phase, phases_of
 
 FORMAT = 2  # 2: the run's identity, the training time so far and a checksum (checkpoint.py)
 
@@ -111,8 +111,7 @@ class Trainer:
         if cfg.strategy.learn_sensors:
             self.learners["sensors"] = make_learner("sensors", cfg.sensors, cfg.env, self.device, precision,
                                                     cfg.compile)
-        b = cfg.budget
-        self.phases = schedule(cfg.strategy.learn_sensors, b.n_rounds, b.robot_episodes, b.sensor_episodes)
+        self.phases = phases_of(cfg)
         self.phase_index, self.phase_episodes = 0, 0
         self.records = [{"tag": p.tag, "group": p.group, "round": p.round, "episodes": 0, "env_steps": 0,
                          "robot_slots": 0, "grad_steps": 0, "wall_s": 0.0} for p in self.phases]

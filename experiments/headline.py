@@ -8,11 +8,11 @@ experiments/results/reproduce_hour/*/ (budget=hour, the paper's DQN in the hour)
 experiments/results/reproduce/*/ (budget=laptop), experiments/results/paper_budget/*/
 (budget=paper) and experiments/results/belief_planner/results.json. Writes docs/results/headline.md
 (every column) and into README.md, between the `<!-- headline:start -->` and
-`<!-- headline:end -->` markers, the same table without the laptop column. Also the buoys' learners
-on DJCC at the laptop budget (team_table: experiments/results/djcc_team/, the independent baselines
-of reproduce/ and djcc_exploration/), between `<!-- team:start -->` and `<!-- team:end -->`; and
-Table II's targets, each judged on the committed runs, between `<!-- targets:start -->` and
-`<!-- targets:end -->`. With
+`<!-- headline:end -->` markers, the same table without the columns README_LEAVES_OUT names; and
+Table II's and `make reproduce`'s targets, each judged on the committed runs, between
+`<!-- targets:start -->` and `<!-- targets:end -->`. The page also holds the buoys' learners on DJCC
+at the laptop budget (team_table: experiments/results/djcc_team/, the independent baselines of
+reproduce/ and djcc_exploration/). With
 --check it writes nothing and exits 1 if either file differs from what it would write.
 """
 
@@ -34,7 +34,6 @@ RESULTS = HERE / "results"
 # CJCC: beside the learned laptop-budget senders; DJCC: its round-1 sender (ALOHA).
 BELIEF_INFO = {"oc": "OC", "cc": "CC", "rc": "RC", "djcc": "DJCC round 1 (ALOHA)", "cjcc": "CJCC sender"}
 START, END = "<!-- headline:start -->", "<!-- headline:end -->"
-TEAM_START, TEAM_END = "<!-- team:start -->", "<!-- team:end -->"
 TARGETS_START, TARGETS_END = "<!-- targets:start -->", "<!-- targets:end -->"
 # Where the laptop-budget DJCC runs of each buoy learner live: (study, setting glob for kept_runs). The paper's
 # independent learners with uniform ε come from the reproduction; with ALOHA-weighted exploration
@@ -132,7 +131,7 @@ def paper_order(oc, cjcc, djcc, cc, rc) -> bool:
 def targets_table() -> str:
     """Table II's targets (acceptance of the Table II study), each with what the committed runs
     measure and whether it is met; a target is judged only once every setting it names is trained."""
-    paper, hour = RESULTS / "paper_budget", RESULTS / "reproduce_hour"
+    paper, hour = RESULTS / "paper_budget", RESULTS / "reproduce_hour2"  # hour: `make reproduce`
     stats = {(t, s): pooled(dirs) for t in TASKS for s in STRATEGIES if (dirs := kept_runs(paper, f"{s}_{t}"))}
     missing = [f"{s}_{t}" for t in TASKS for s in STRATEGIES if (t, s) not in stats]
     if missing:
@@ -176,17 +175,35 @@ def targets_table() -> str:
     rows.append(("train ≤ 60 min a JCC setting, ≤ 8 min a benchmark",
                  f"JCC {min(jcc):.0f}–{max(jcc):.0f}, benchmarks {min(bench):.0f}–{max(bench):.0f} min "
                  "(one thread, two runs at a time)", verdict(max(jcc) <= 60 and max(bench) <= 8)))
-    hour_muling = [kept_runs(hour, f"{s}_muling") for s in partial]
-    if all(hour_muling):
-        core_min = sum(r["train_wall_s"] + r["eval_wall_s"] for r in map(result, kept_runs(hour, "*"))) / 60
-        hour_success = [pooled(d)[3] for d in hour_muling]
-        rows.append(("`make reproduce` ≤ 60 min, partial-info muling ≥ 50 % success",
-                     f"{core_min:.0f} core-min (2 cores); success ≤ {100 * max(hour_success):.1f} %",
-                     verdict(core_min / 2 <= 60 and min(hour_success) >= 0.5)))
-    lines = ["Table II's targets on the committed runs (medians OC / CJCC / DJCC / CC / RC); "
+    rows += reproduce_rows(hour, partial)
+    lines = ["Table II's and `make reproduce`'s targets on the committed runs (medians OC / CJCC / DJCC / CC / RC); "
              "what was tried: [findings](docs/findings.md#what-does-table-iis-budget-change), "
              "[performance](docs/performance.md).", "", "| target | measured | |", "|---|---|---|"]
     return "\n".join(lines + [f"| {t} | {m} | {v} |" for t, m, v in rows]) + "\n"
+
+
+def reproduce_rows(hour: Path, partial: tuple[str, ...]) -> list[tuple[str, str, str]]:
+    """`make reproduce`'s targets (the one-hour budget's), judged once all ten settings are kept: its time
+    on two cores (the runs' train + evaluation seconds over two), the partial-information muling
+    success, CJCC muling's median, the paper's order on each task."""
+    runs = {(t, s): kept_runs(hour, f"{s}_{t}") for t in TASKS for s in STRATEGIES}
+    if not all(runs.values()):
+        return []
+    stats = {k: pooled(v) for k, v in runs.items()}
+    core_min = sum(r["train_wall_s"] + r["eval_wall_s"] for d in runs.values() for r in map(result, d)) / 60
+    success = [stats["muling", s][3] for s in partial]
+    short = [s.upper() for s, v in zip(partial, success) if v < 0.5]
+    rows = [("`make reproduce` ≤ 60 min on 2 cores", f"{core_min:.0f} core-min: {core_min / 2:.0f} min",
+             "met" if core_min / 2 <= 60 else "**missed**"),
+            ("`make reproduce`: muling success ≥ 50 %: CJCC / DJCC / CC / RC", percent(success),
+             "met" if not short else "**missed**: " + ", ".join(short)),
+            ("`make reproduce`: CJCC muling median ≤ 40", f"{stats['muling', 'cjcc'][1]:.0f}",
+             "met" if stats["muling", "cjcc"][1] <= 40 else "**missed**")]
+    for task in TASKS:
+        chain = [stats[task, s][1] for s in STRATEGIES]
+        rows.append((f"`make reproduce`, {task}: OC ≤ CJCC ≤ DJCC < CC < RC", " / ".join(f"{m:.0f}" for m in chain),
+                     "met" if paper_order(*chain) else "**missed**"))
+    return rows
 
 
 TEAM_ORDER = ("independent", "VDN", "QMIX", "difference")
@@ -262,7 +279,7 @@ def main(argv=None) -> int:
     readme = ROOT / "README.md"
     team, targets = team_table(), targets_table()
     text = spliced(readme.read_text(), table(leave_out=README_LEAVES_OUT))
-    text = spliced(spliced(text, targets, TARGETS_START, TARGETS_END), team, TEAM_START, TEAM_END)
+    text = spliced(text, targets, TARGETS_START, TARGETS_END)
     want = {page: "# Headline results\n\n" + table() + "\n## Table II's targets\n\n"
             + targets.replace("](docs/", "](../") + "\n## The buoys' learners on DJCC\n\n" + team,
             readme: text}

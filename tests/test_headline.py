@@ -128,16 +128,26 @@ def test_targets_are_judged_on_the_committed_runs(tmp_path, monkeypatch):
     # the same setting with QMIX buoys below CC mends the debris order; a 61-minute JCC run misses the time
     fake_paper_run(tmp_path, "djcc_team_paper", "djcc_debris_qmix_window_aloha_s0", 34, 0.97)
     fake_paper_run(tmp_path, "paper_budget", "cjcc_muling_s1", 26, 0.95, minutes=61.0)
-    fake_paper_run(tmp_path, "reproduce_hour", "cjcc_muling_s0", 100, 0.1, minutes=5.0)
-    for s in ("djcc", "cc", "rc"):
-        fake_paper_run(tmp_path, "reproduce_hour", f"{s}_muling_s0", 100, 0.6, minutes=5.0)
+    hour_medians = {"debris": dict(oc=30, cjcc=35, djcc=38, cc=40, rc=45),  # the paper's order
+                    "muling": dict(oc=25, cjcc=45, djcc=60, cc=55, rc=80)}  # DJCC > CC: the order breaks
+    for task, by in hour_medians.items():
+        for s, m in by.items():
+            if (task, s) != ("debris", "rc"):
+                fake_paper_run(tmp_path, "reproduce_hour2", f"{s}_{task}_s0", m, 0.4 if s == "rc" else 0.9,
+                               minutes=5.0)
+    assert not any(k.startswith("`make reproduce`") for k in targets_rows(tmp_path))  # a setting is missing
+    fake_paper_run(tmp_path, "reproduce_hour2", "rc_debris_s0", 45, 0.9, minutes=5.0)
     rows = targets_rows(tmp_path)
     assert rows["debris: OC ≤ CJCC ≤ DJCC < CC < RC"] == ("30 / 32 / 40 / 36 / 42 (QMIX buoys: DJCC 34)",
                                                           "**missed**; met with QMIX buoys")
     assert rows["train ≤ 60 min a JCC setting, ≤ 8 min a benchmark"] == (
         "JCC 50–61, benchmarks 5–5 min (one thread, two runs at a time)", "**missed**")
-    hour = rows["`make reproduce` ≤ 60 min, partial-info muling ≥ 50 % success"]
-    assert hour == ("24 core-min (2 cores); success ≤ 60.0 %", "**missed**"), hour  # in time; CJCC's 10 % misses
+    assert rows["`make reproduce` ≤ 60 min on 2 cores"] == ("60 core-min: 30 min", "met")  # 10 × (5 + 1) min
+    assert rows["`make reproduce`: muling success ≥ 50 %: CJCC / DJCC / CC / RC"] == (
+        "90.0 / 90.0 / 90.0 / 40.0 %", "**missed**: RC")
+    assert rows["`make reproduce`: CJCC muling median ≤ 40"] == ("45", "**missed**")
+    assert rows["`make reproduce`, debris: OC ≤ CJCC ≤ DJCC < CC < RC"] == ("30 / 35 / 38 / 40 / 45", "met")
+    assert rows["`make reproduce`, muling: OC ≤ CJCC ≤ DJCC < CC < RC"] == ("25 / 45 / 60 / 55 / 80", "**missed**")
 
 
 def test_targets_wait_for_every_setting(tmp_path, monkeypatch):

@@ -1,6 +1,6 @@
 # @package _global_
-# `make reproduce` (+study=reproduce_hour2): the ten settings in about an hour on a 2-core CPU with
-# a learner that learns partial-information muling from few episodes. Table II's collector shape
+# `make reproduce` (+study=reproduce_hour2): the ten settings on a 2-core CPU (85 min, over its one-hour
+# aim) with a learner that learns partial-information muling from few episodes. Table II's collector shape
 # (256 grids x 16 slots per batch) as budget=hour, and
 # - the robot: the dueling head at replay ratio 2 (conf/learner/tuned/hour2_robot.yaml) on 8 000
 #   episodes a phase; the sensors: budget=hour's learner (replay ratio 4) on 1 750;

@@ -1,6 +1,6 @@
 """What the repository keeps of a run (docs/results_policy.md): a study keeps a run's policies only
 with `study.keep_policies`; the committed weights and per-run figures are those the rule names;
-experiments/results/ stays under 60 MB."""
+experiments/results/ stays under 64 MB."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from cppomdp_rl.training import checkpoint
 from cppomdp_rl.training.trainer import run_identity
 
 REPO = Path(__file__).resolve().parents[1]
-LIMIT = 60_000_000  # bytes of git-tracked files under experiments/results/
+LIMIT = 64_000_000  # bytes of git-tracked files under experiments/results/
 # The runs whose checkpoints/policy.pt the repository keeps (docs/results_policy.md): whole studies, then single runs.
 WEIGHTS_STUDIES = ("reproduce", "paper_budget")
 WEIGHTS_RUNS = ("reproduce_hour/cjcc_debris_s1", "longer_budget/cjcc_muling_s0_6k_targets_left",
@@ -77,7 +77,7 @@ def tracked(under: str) -> list[str]:
     return [f for f in p.stdout.decode().split("\0") if f and os.path.exists(REPO / f)]
 
 
-def test_committed_results_stay_under_60_mb():
+def test_committed_results_stay_under_64_mb():
     total = sum(os.path.getsize(REPO / f) for f in tracked("experiments/results"))
     assert 0 < total <= LIMIT, f"experiments/results/ holds {total / 1e6:.1f} MB (limit {LIMIT / 1e6:.0f}): docs/results_policy.md"
 

@@ -1,7 +1,7 @@
 # @package _global_
 # The paper's ten settings (five strategies × two tasks) at the laptop budget, 3 seeds, N_test
 # 10 000 each: the table and Figs. 5-8 (cppomdp_rl/studies/reproduction.py), one variant file per setting
-# in conf/study/reproduce/. Two runs at a time (`make reproduce` runs reproduce_hour instead):
+# in conf/study/reproduce/. Two runs at a time (`make reproduce` runs reproduce_hour2 instead):
 #   python -m cppomdp_rl -m +study=reproduce hydra/launcher=local_parallel
 # One setting, one seed: add +study/reproduce=cjcc_muling seed=0. Table II's budget: +study=paper_budget.
 # Results: experiments/results/reproduce/ and docs/results/reproduce.md (cppomdp_rl/studies/training_study.py).

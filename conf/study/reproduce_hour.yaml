@@ -1,5 +1,5 @@
 # @package _global_
-# `make reproduce`: the paper's ten settings in about an hour on two cores, on Table II's training
+# The paper's ten settings with the paper's DQN in about an hour on two cores, on Table II's training
 # path (conf/budget/hour.yaml), N_test 10 000 each: CJCC and DJCC at 3 seeds, the benchmarks
 # (OC, CC, RC: only the robot learns) at seed 0. Two commands, two runs at a time:
 #   python -m cppomdp_rl -m +study=reproduce_hour hydra/launcher=local_parallel

@@ -128,6 +128,10 @@ def paper_order(oc, cjcc, djcc, cc, rc) -> bool:
     return oc <= cjcc <= djcc < cc < rc
 
 
+def verdict(met: bool, missed: str = "**missed**") -> str:
+    return "met" if met else missed
+
+
 def targets_table() -> str:
     """Table II's targets (acceptance of the Table II study), each with what the committed runs
     measure and whether it is met; a target is judged only once every setting it names is trained."""
@@ -137,9 +141,6 @@ def targets_table() -> str:
     if missing:
         return f"Table II's targets: judged once every setting is trained ({', '.join(missing)} not yet).\n"
     med = {k: v[1] for k, v in stats.items()}
-
-    def verdict(met: bool, missed: str = "**missed**") -> str:
-        return "met" if met else missed
 
     oracle = np.median([result(d)["oracle_planner"]["n_step_p50"] for d in kept_runs(paper, "oc_muling")])
     rows = [("OC median: muling ≤ 22, debris ≤ 30", f"{med['muling', 'oc']:.0f} (oracle planner {oracle:.0f}), "
@@ -194,15 +195,15 @@ def reproduce_rows(hour: Path, partial: tuple[str, ...]) -> list[tuple[str, str,
     success = [stats["muling", s][3] for s in partial]
     short = [s.upper() for s, v in zip(partial, success) if v < 0.5]
     rows = [("`make reproduce` ≤ 60 min on 2 cores", f"{core_min:.0f} core-min: {core_min / 2:.0f} min",
-             "met" if core_min / 2 <= 60 else "**missed**"),
+             verdict(core_min / 2 <= 60)),
             ("`make reproduce`: muling success ≥ 50 %: CJCC / DJCC / CC / RC", percent(success),
-             "met" if not short else "**missed**: " + ", ".join(short)),
+             verdict(not short, "**missed**: " + ", ".join(short))),
             ("`make reproduce`: CJCC muling median ≤ 40", f"{stats['muling', 'cjcc'][1]:.0f}",
-             "met" if stats["muling", "cjcc"][1] <= 40 else "**missed**")]
+             verdict(stats["muling", "cjcc"][1] <= 40))]
     for task in TASKS:
         chain = [stats[task, s][1] for s in STRATEGIES]
         rows.append((f"`make reproduce`, {task}: OC ≤ CJCC ≤ DJCC < CC < RC", " / ".join(f"{m:.0f}" for m in chain),
-                     "met" if paper_order(*chain) else "**missed**"))
+                     verdict(paper_order(*chain))))
     return rows
 
 

@@ -2,8 +2,9 @@
 # `make reproduce`: the paper's ten settings (85 min on two cores: its PROVENANCE.md) with budget=hour2
 # (the dueling robot at replay ratio 2 on more episodes, a short final robot phase: conf/budget/hour2.yaml)
 # and the count of targets left in the robot's observation (env.targets_left_in_obs, a departure:
-# docs/fidelity.md; debris has no targets, so its observation is unchanged), N_test 10 000 each: CJCC and DJCC at 3 seeds, the benchmarks (OC,
-# CC, RC: only the robot learns) at seed 0. Two commands, two runs at a time:
+# docs/fidelity.md; debris has no targets, so its observation is unchanged), N_test 10 000 each:
+# CJCC and DJCC at 3 seeds, the benchmarks (OC, CC, RC: only the robot learns) at seed 0. Two
+# commands, two runs at a time:
 #   python -m cppomdp_rl -m +study=reproduce_hour2 hydra/launcher=local_parallel
 #   python -m cppomdp_rl -m +study=reproduce_hour2 hydra/launcher=local_parallel \
 #     '+study/reproduce=oc_muling,oc_debris,cc_muling,cc_debris,rc_muling,rc_debris' seed=0

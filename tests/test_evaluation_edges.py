@@ -127,3 +127,34 @@ def test_robot_block_share_reads_whether_the_delivered_block_follows_the_robot()
     djcc = EnvConfig(task="debris", channel="distributed")
     silent = evaluate(djcc, "oracle", make_sender("silent", djcc), 8, 8, seed=3)
     assert silent["robot_block_share"] is None and silent["robot_block_information"] is None
+
+
+@pytest.mark.parametrize("strategy,channel", [("djcc", "distributed"), ("cjcc", "centralized")])
+def test_networks_run_only_on_grids_still_playing_and_the_results_do_not_change(strategy, channel, monkeypatch):
+    """Grids that have played their quota are frozen; skipping the robot's and the learned sensors'
+    networks there must leave every episode as it was, and must skip rows (random-weight nets)."""
+    import torch
+
+    from cppomdp_rl.learners.dqn import DQNConfig, greedy_policy
+    from cppomdp_rl.senders.base import CommSlotsOnly
+    from cppomdp_rl.training import evaluation
+
+    cfg = EnvConfig(task="muling", channel=channel)
+    torch.manual_seed(0)
+    robot = greedy_policy("robot", DQNConfig(width=8), cfg)
+    sensors = greedy_policy("sensors", DQNConfig(width=8), cfg)
+    rows_seen = []
+    robot[0].register_forward_hook(lambda m, args, out: rows_seen.append(args[0].shape[0]))
+
+    def run():
+        rows_seen.clear()
+        return evaluation.evaluate(cfg, robot, CommSlotsOnly(sensors), 40, 16, seed=3)
+
+    skipped = run()
+    skipped_rows = sum(rows_seen)
+    monkeypatch.setattr(evaluation, "OnLiveGrids", lambda module: module)  # every grid, every slot
+    everywhere = run()
+    assert skipped_rows < sum(rows_seen)  # the quota's tail ran on fewer grids
+    for key in ("n_step_all", "success_rate", "transmissions_per_comm_slot", "collisions_per_comm_slot",
+                "heatmap_visits", "heatmap_blocks"):
+        assert skipped[key] == everywhere[key], key

@@ -14,8 +14,10 @@ from tensordict.nn import TensorDictModuleBase, TensorDictSequential
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from ..envs import EnvConfig, make_env
+from ..senders.base import CommSlotsOnly
 
 PERCENTILES = (5, 25, 50, 75, 95)
+LIVE = "_live"  # [B] bool: the grid has not yet played its quota
 
 
 def evaluation_seed(seed: int) -> int:
@@ -76,6 +78,34 @@ class RepeatCounter:
         return float(self.repeats) / max(int(self.sent), 1)
 
 
+class OnLiveGrids(TensorDictModuleBase):
+    """Runs a deterministic policy module only on the grids still playing their quota (`LIVE`).
+
+    A grid that has played its quota stays frozen, and the env ignores its actions; near the end of
+    an evaluation most grids are (of 10 000 episodes on 1 000 grids, 25-40 % of the grid-slots), so
+    the networks need not run there. Frozen grids get zeros. Not for random senders: a smaller
+    batch would change the random numbers the live grids draw.
+    """
+
+    def __init__(self, module: TensorDictModuleBase):
+        super().__init__()
+        self.module = module
+        self.in_keys, self.out_keys = [*module.in_keys, LIVE], list(module.out_keys)
+
+    def forward(self, tensordict):
+        live = tensordict.get(LIVE, None)
+        if live is None or bool(live.all()):
+            return self.module(tensordict)
+        rows = live.nonzero().squeeze(-1)
+        out = self.module(tensordict.select(*self.module.in_keys)[rows])
+        for key in self.out_keys:
+            part = out.get(key)
+            full = torch.zeros((tensordict.shape[0], *part.shape[1:]), dtype=part.dtype, device=part.device)
+            full[rows] = part
+            tensordict.set(key, full)
+        return tensordict
+
+
 @torch.no_grad()
 def robot_sending(arr: dict) -> dict:
     """Per robot: its messages per episode, sent and delivered, and how often it sends at a
@@ -114,6 +144,10 @@ def evaluate(
         if robot not in PLANNERS:
             raise ValueError(f"robot={robot!r} is unknown: choose a policy module or one of {sorted(PLANNERS)}")
         robot = PLANNERS[robot](env)
+    else:  # a network: only where a grid still plays (a planner reads the whole env)
+        robot = OnLiveGrids(robot)
+    if isinstance(sender, CommSlotsOnly):  # learned senders are greedy here
+        sender = OnLiveGrids(sender)
     policy = TensorDictSequential(robot, sender)
     played = torch.zeros(num_envs, dtype=torch.long, device=env.device)
     link = ("deliveries", "lost", "delayed") if env.link is not None else ()  # the link's counters
@@ -124,7 +158,7 @@ def evaluate(
     td = env.reset()
     with set_exploration_type(ExplorationType.DETERMINISTIC):
         while bool((played < quota).any()):
-            policy(td)
+            policy(td.set(LIVE, played < quota))
             if repeats is not None:
                 repeats.observe(td, played < quota)
             nxt = env.step(td).get("next")
@@ -140,7 +174,7 @@ def evaluate(
                 if again.any():
                     nxt.set("_reset", again[:, None])
                     nxt = env.reset(nxt)
-            td = nxt.exclude("_reset")
+            td = nxt.exclude("_reset", LIVE)
     arr = {k: torch.cat(v).numpy().astype(float) for k, v in rows.items()}
     out = summarize(arr["n_step"], arr["success"], arr["transmissions"], arr["collisions"], env_cfg.K_p)
     if link:  # deliveries the channel made, and of them lost on the link and delivered late

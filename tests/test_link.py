@@ -8,7 +8,7 @@ import pytest
 import torch
 from _helpers import do_step, make_env, set_debris
 
-from cppomdp_rl.envs.channels.link import Link, LinkConfig
+from cppomdp_rl.envs.channels.link import Link, LinkConfig, receive_late
 
 ERASURE = {"model": "erasure", "p": 0.2}
 GE = {"model": "gilbert_elliott", "p_gb": 0.1, "p_bg": 0.4, "loss_good": 0.0, "loss_bad": 1.0}
@@ -122,7 +122,8 @@ def test_a_delayed_block_does_not_overwrite_fresher_information():
     obs[0, 0, 1] = 1  # AoI 1 everywhere: fresher than the block's 3
     obs[0, 0, 1, :8] = 9  # ... except the first eight cells
     cells = torch.arange(16)[None]
-    env._receive_late(obs, cells, torch.full((1, 16), 2, dtype=torch.uint8), cfg.delay)
+    here = env.grid.cell_id(env.pos)[:, None]
+    receive_late(obs[:, 0, 0], obs[:, 0, 1], cells, torch.full((1, 16), 2, dtype=torch.uint8), cfg.delay, here)
     assert (obs[0, 0, 1, :8] == 3).all() and (obs[0, 0, 0, :8] == 2).all()
     assert (obs[0, 0, 1, 8:16] == 1).all() and (obs[0, 0, 0, 8:16] == 0).all()
 
@@ -135,7 +136,8 @@ def test_a_delayed_block_arriving_at_aoi_d_wins_against_information_as_old(aoi, 
     env = make_env("debris", "centralized", B=1, K_p=1, link={"model": "ideal", "delay": d}, backend="torch")
     obs = torch.zeros(1, 1, 5, 144, dtype=torch.uint8)
     obs[0, 0, 1] = aoi
-    env._receive_late(obs, torch.arange(16)[None], torch.full((1, 16), 2, dtype=torch.uint8), d)
+    receive_late(obs[:, 0, 0], obs[:, 0, 1], torch.arange(16)[None], torch.full((1, 16), 2, dtype=torch.uint8), d,
+                 env.grid.cell_id(env.pos)[:, None])
     assert (obs[0, 0, 0, :16] == (2 if overwritten else 0)).all()
     assert (obs[0, 0, 1, :16] == (d if overwritten else aoi)).all()
     assert (obs[0, 0, 1, 16:] == aoi).all() and (obs[0, 0, 0, 16:] == 0).all()  # cells not in the block

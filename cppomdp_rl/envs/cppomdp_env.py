@@ -46,7 +46,7 @@ from torchrl.envs import EnvBase
 
 from . import fused
 from .channels import CHANNELS
-from .channels.link import Link
+from .channels.link import Link, receive_late
 from .config import EnvConfig
 from .grid import FREE, OBSTACLE, UNKNOWN, Grid
 from .scenarios import SCENARIOS
@@ -289,17 +289,6 @@ class CPPOMDPEnv(EnvBase):
             belief[r, cells] = self.map[r, cells]
             aoi[r, cells] = 0
 
-    def _receive_late(self, obs: torch.Tensor, cells: torch.Tensor, values: torch.Tensor, age: int):
-        """A delayed block arrives: `cells` [B, m] (-1: none) show `values`, AoI `age`, where the
-        robot's information is no more recent (AoI >= age). The FOV is sensed after this."""
-        belief, aoi = obs[:, 0, 0], obs[:, 0, 1]
-        here = self.grid.cell_id(self.pos)[:, None]
-        safe = torch.where(cells >= 0, cells, here)  # the robot's own cell is sensed afterwards anyway
-        now_b, now_a = belief.gather(1, safe), aoi.gather(1, safe)
-        newer = (cells >= 0) & (now_a >= age)
-        belief.scatter_(1, safe, torch.where(newer, values, now_b))
-        aoi.scatter_(1, safe, torch.where(newer, torch.full_like(now_a, age), now_a))
-
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
         # What an earlier output may alias (observation buffer, k, counters, flags) is replaced, never
         # written in place; robot, vessel, map and task state are not aliased by any output.
@@ -415,7 +404,8 @@ class CPPOMDPEnv(EnvBase):
         else:  # loss and delay (channels/link.py)
             cells, values, age, lost, sent = self.link.transmit(d.cells, comm, self.map, self.link_rng)
             if values is not None:
-                self._receive_late(obs, cells, values, age)
+                # the robot's maps (obs[:, 0, :2] are views of them); its FOV is sensed after this
+                receive_late(obs[:, 0, 0], obs[:, 0, 1], cells, values, age, grid.cell_id(self.pos)[:, None])
                 cells = cells[:, :0]
             self._sense_and_receive(obs, cells)
             self.ep_lost = self.ep_lost + lost.long()

@@ -48,7 +48,7 @@ from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
 from .channels import CHANNELS
-from .channels.link import Link
+from .channels.link import Link, receive_late
 from .channels.robot_senders import RobotSenders
 from .config import EnvConfig
 from .cppomdp_env import LINK_SEED, CPPOMDPEnv
@@ -168,18 +168,6 @@ class TeamEnv(EnvBase):
         aoi.scatter_(1, flat, torch.zeros_like(flat, dtype=torch.uint8))
         if rows is not None:
             self.belief[rows], self.aoi[rows] = belief.view(n, self.L, N2), aoi.view(n, self.L, N2)
-
-    def _receive_late(self, cells: torch.Tensor, values: torch.Tensor, age: int):
-        """A delayed message arrives at every robot: `cells` [B, m] (-1: none) show `values`, AoI
-        `age`, where that robot's information is no more recent (AoI >= age); each robot's field of
-        view is sensed after this."""
-        here = self.grid.cell_id(self.pos)[..., None]  # [B, L, 1]: each robot's own cell, sensed after this
-        to = self._addressed(cells)  # [B, L, m]
-        safe = torch.where(to >= 0, to, here)
-        now_b, now_a = self.belief.gather(2, safe), self.aoi.gather(2, safe)
-        newer = (to >= 0) & (now_a >= age)
-        self.belief.scatter_(2, safe, torch.where(newer, values[:, None], now_b))
-        self.aoi.scatter_(2, safe, torch.where(newer, torch.full_like(now_a, age), now_a))
 
     def _addressed(self, cells: torch.Tensor) -> torch.Tensor:
         """[B, L, m]: the delivered `cells` [B, m] (-1: none) each robot receives: all of them (a
@@ -309,7 +297,9 @@ class TeamEnv(EnvBase):
         if self.link is not None:  # loss and delay (channels/link.py), the same for the whole team
             cells, values, age, lost, sent = self.link.transmit(d.cells, comm, self.map, self.link_rng)
             if values is not None:
-                self._receive_late(cells, values, age)
+                # at every robot it is addressed to; each robot's FOV is sensed after this
+                receive_late(self.belief, self.aoi, self._addressed(cells), values[:, None], age,
+                             grid.cell_id(self.pos)[..., None])
                 cells = cells[:, :0]
             self.ep_lost = self.ep_lost + lost.long()
             self.ep_delayed = self.ep_delayed + ((sent & ~lost).long() if cfg.link.delay else 0)

@@ -27,6 +27,18 @@ import torch
 LINK_MODELS = ("ideal", "erasure", "gilbert_elliott")
 
 
+def receive_late(belief: torch.Tensor, aoi: torch.Tensor, cells: torch.Tensor, values: torch.Tensor, age: int,
+                 here: torch.Tensor) -> None:
+    """A delayed block arrives, in place: the flat maps `belief` / `aoi` [..., N*N] show `values` at
+    `cells` [..., m] (-1: none) with AoI `age` where their information is no more recent (AoI >= age).
+    `here` [..., 1] (the robot's own cell, sensed afterwards anyway) stands in for the missing cells."""
+    safe = torch.where(cells >= 0, cells, here)
+    now_b, now_a = belief.gather(-1, safe), aoi.gather(-1, safe)
+    newer = (cells >= 0) & (now_a >= age)
+    belief.scatter_(-1, safe, torch.where(newer, values, now_b))
+    aoi.scatter_(-1, safe, torch.where(newer, torch.full_like(now_a, age), now_a))
+
+
 @dataclass
 class LinkConfig:
     model: str = "ideal"

@@ -89,3 +89,19 @@ def test_committed_page_and_table_are_what_the_rows_generate(tmp_path):
     body = lambda text: text.split("\n", 3)[3]  # noqa: E731 (the first lines link to where the rows are)
     assert body((tmp_path / "page.md").read_text()) == body(page.read_text()), \
         f"{page} is stale: run `python -m cppomdp_rl.cli.evaluate -m +study={STUDY}`"
+
+
+@pytest.mark.parametrize("own_grids", [True, False])
+def test_the_page_names_the_seed_only_when_the_rows_played_it(own_grids, tmp_path):
+    """With run_test_grids every row plays its run's own test grids, so `seed` was not used."""
+    rows = tmp_path / STUDY / "rows"
+    rows.mkdir(parents=True)
+    config = {"n_test": 4, "num_envs": 4, "seed": 7, "run_test_grids": own_grids}
+    figures = {"n_step_p50": 30.0, "n_step_mean": 31.0, "n_step_p95": 45.0,
+               "success_rate": 1.0, "transmissions_per_comm_slot": 0.0, "collisions_per_comm_slot": 0.0}
+    labels = {"task": "debris", "drift_power": 2.0, "information": "cc", "robot": "oracle", "variant": "cc"}
+    (rows / "cc.json").write_text(json.dumps({"labels": labels, "figures": figures, "config": config}))
+    write_table(STUDY, tmp_path / STUDY, tmp_path / "page.md")
+    table = json.loads((tmp_path / STUDY / "results.json").read_text())
+    assert ("seed" in table) is (not own_grids)
+    assert ("seed 7" in (tmp_path / "page.md").read_text()) is (not own_grids)

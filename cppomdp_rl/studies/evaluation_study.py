@@ -104,6 +104,8 @@ def write_table(name: str, out: Path, page: Optional[Path]) -> list[dict]:
     rows.sort(key=lambda r: (r["task"], r["drift_power"], order.get(r["variant"], len(order)), r["variant"]))
     shared = {k: v for k, v in rows[0]["_config"].items() if k in ("n_test", "num_envs", "seed", "run_test_grids")
               and all(r["_config"].get(k) == v for r in rows)}
+    if shared.get("run_test_grids"):  # each row played its run's own test grids: `seed` was not used
+        shared.pop("seed", None)
     table = [{k: v for k, v in r.items() if k != "_config"} for r in rows]
     (out / "results.json").write_text(json.dumps({**shared, "rows": table}, indent=1) + "\n")
     if page is not None:

@@ -4,9 +4,54 @@ config errors included; a crash keeps its traceback and exits 1; Ctrl-C exits 13
 from __future__ import annotations
 
 import sys
-from typing import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Optional
 
 from omegaconf import OmegaConf
+
+from ..config import MAX_SEED, check_device
+from ..envs import EnvConfig
+
+
+@dataclass
+class PlayConfig:
+    """Who plays on which grids, as `cli.evaluate` and `cli.render` both take it: a finished run's
+    greedy policies (`run_dir`, with the sender of its last phase) or a named `robot` with the
+    heuristic `sender` on `env.*`."""
+    run_dir: Optional[str] = None
+    # "random", "oracle" (plans on the true map) or "belief" (plans on the robot's own view); omitted:
+    # the run's learned robot with run_dir, the oracle planner without. With run_dir, a named robot
+    # plays with the run's (learned) sender.
+    robot: Optional[str] = None
+    sender: str = "closest"  # without run_dir: a heuristic sender name
+    seed: int = 12345
+    device: str = "cpu"
+    env_backend: str = "auto"  # the simulator's step (see TrainConfig.env_backend)
+    overwrite: bool = False  # out= may replace existing files
+    env: EnvConfig = field(default_factory=EnvConfig)
+
+
+def check_play(pc: PlayConfig, robots: tuple[str, ...]) -> None:
+    if not 0 <= pc.seed <= MAX_SEED:
+        raise ValueError(f"seed={pc.seed!r} is invalid: must be an integer in [0, 2**63-1]")
+    check_device(pc.device)
+    if pc.robot is not None and pc.robot not in robots:
+        raise ValueError(f"robot={pc.robot!r} is invalid: must be one of {robots} (or omitted with run_dir)")
+
+
+def players(pc: PlayConfig, seed_of=lambda cfg, seed: seed):
+    """(env config, sender, learned robot policy or None, robot name, load_run's (run config, sender
+    factory) or None). `seed_of(run config, pc.seed)` picks the sender's seed for a run (its own test
+    grids, say)."""
+    from ..senders import make_sender
+    from ..training.load import load_run
+
+    if pc.run_dir:
+        cfg, learned, sender_for = load_run(Path(pc.run_dir), pc.device)
+        return cfg.env, sender_for(seed_of(cfg, pc.seed)), learned, pc.robot or "learned", (cfg, sender_for)
+    env_cfg = pc.env.validate()
+    return env_cfg, make_sender(pc.sender, env_cfg, seed=pc.seed), None, pc.robot or "oracle", None
 
 
 def hydra_entry(main: Callable) -> None:

@@ -32,36 +32,23 @@ from typing import Optional
 import hydra
 from hydra.core.config_store import ConfigStore
 
-from ..config import CONF_DIR, MAX_SEED, check_device
+from ..config import CONF_DIR, MAX_SEED
 from ..envs import EnvConfig
 from ..planners import ROBOTS, RandomRobot
-from ..senders import make_sender
 from ..studies.evaluation_study import EvaluationStudyConfig, done, row_path, write_row
 from ..training.evaluation import evaluate, evaluation_seed
-from ..training.load import load_run
 from ..interop import SB3_ROBOTS  # the names only: SB3 itself is imported when one is asked for
-from .common import check_output, run_cli
+from .common import PlayConfig, check_output, check_play, players, run_cli
 
 
 @dataclass
-class EvaluateConfig:
-    run_dir: Optional[str] = None
-    # "random", "oracle" (plans on the true map) or "belief" (plans on the robot's own view); omitted:
-    # the run's learned robot with run_dir, the oracle planner without. With run_dir, a named robot
-    # plays with the run's (learned) sender.
-    robot: Optional[str] = None
+class EvaluateConfig(PlayConfig):
     train_seed: int = 0  # robot=sb3_*: the seed SB3 trains with (its grids and its networks)
     run_test_grids: bool = False  # with run_dir: the run's own test grids (its evaluation seed), not seed's
-    sender: str = "closest"  # without run_dir: a heuristic sender name
     n_test: int = 1000
     num_envs: int = 500
-    seed: int = 12345
-    device: str = "cpu"
-    env_backend: str = "auto"  # the simulator's step (see TrainConfig.env_backend)
     threads: int = 0  # torch intra-op threads, as in training; 0 keeps torch's default
     out: Optional[str] = None  # a new .json file outside any run folder (cli/common.py: check_output)
-    overwrite: bool = False  # out= may replace an existing file
-    env: EnvConfig = field(default_factory=EnvConfig)
     study: EvaluationStudyConfig = field(default_factory=EvaluationStudyConfig)
 
 
@@ -74,32 +61,25 @@ def run(ec: EvaluateConfig) -> dict:
             raise ValueError(f"{key}={getattr(ec, key)!r} is invalid: must be >= 1")
     if ec.out:
         check_output("out", [Path(ec.out)], ec.overwrite)
-    if not 0 <= ec.seed <= MAX_SEED:
-        raise ValueError(f"seed={ec.seed!r} is invalid: must be an integer in [0, 2**63-1]")
-    check_device(ec.device)
+    check_play(ec, ROBOTS + SB3_ROBOTS)
     if ec.threads < 0:
         raise ValueError(f"threads={ec.threads!r} is invalid: must be >= 0 (0 keeps torch's default)")
     if ec.threads:
         import torch
 
         torch.set_num_threads(ec.threads)
-    if ec.robot is not None and ec.robot not in ROBOTS + SB3_ROBOTS:
-        raise ValueError(f"robot={ec.robot!r} is invalid: must be one of {ROBOTS + SB3_ROBOTS} (or omitted with run_dir)")
     if (ec.robot in SB3_ROBOTS or ec.run_test_grids) and not ec.run_dir:
         key = "run_test_grids=True" if ec.run_test_grids else f"robot={ec.robot!r}"
         raise ValueError(f"{key} needs run_dir= (a finished run whose world and episodes it takes)")
     if not 0 <= ec.train_seed <= MAX_SEED:
         raise ValueError(f"train_seed={ec.train_seed!r} is invalid: must be an integer in [0, 2**63-1]")
-    seed = ec.seed
-    if ec.run_dir:
-        cfg, learned, sender_for = load_run(Path(ec.run_dir), ec.device)
-        seed = evaluation_seed(cfg.seed) if ec.run_test_grids else ec.seed
-        env_cfg, sender = cfg.env, sender_for(seed)
-        name = ec.robot or "learned"
-        label = f"{cfg.experiment} (learned)" if name == "learned" else f"{cfg.experiment}: {name} robot, the run's sender"
+    seed_of = lambda cfg, seed: evaluation_seed(cfg.seed) if ec.run_test_grids else seed  # noqa: E731
+    env_cfg, sender, learned, name, loaded = players(ec, seed_of)
+    seed = seed_of(loaded[0], ec.seed) if loaded else ec.seed
+    if loaded:
+        experiment = loaded[0].experiment
+        label = f"{experiment} (learned)" if name == "learned" else f"{experiment}: {name} robot, the run's sender"
     else:
-        env_cfg, name = ec.env.validate(), ec.robot or "oracle"
-        sender = make_sender(ec.sender, env_cfg, seed=ec.seed)
         label = f"{name} robot, {ec.sender} sender, {env_cfg.task}/{env_cfg.channel}"
     row = study_row(ec, env_cfg, name)
     if row and row[1] is not None:
@@ -112,9 +92,9 @@ def run(ec: EvaluateConfig) -> dict:
     elif name in SB3_ROBOTS:
         from ..interop.sb3_reference import SB3Robot, train_reference
 
-        _, model, episodes = train_reference(ec.run_dir, name, ec.train_seed, ec.device, loaded=(cfg, sender_for))
+        _, model, episodes = train_reference(ec.run_dir, name, ec.train_seed, ec.device, loaded=loaded)
         robot = SB3Robot(model)
-        label = f"{cfg.experiment}: {name} trained {episodes} episodes in the run's world (train_seed={ec.train_seed})"
+        label = f"{loaded[0].experiment}: {name} trained {episodes} episodes in the run's world (train_seed={ec.train_seed})"
     else:
         robot = name  # a planner: evaluate() builds it on the env it plans in
     res = evaluate(env_cfg, robot, sender, ec.n_test, ec.num_envs, seed, ec.device, ec.env_backend)

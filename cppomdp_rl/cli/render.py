@@ -17,39 +17,25 @@ The frames: cppomdp_rl/viz/render.py.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Optional
 
 import hydra
 from hydra.core.config_store import ConfigStore
 
-from ..config import CONF_DIR, MAX_SEED, check_device
-from ..envs import EnvConfig
+from ..config import CONF_DIR
 from ..planners import ROBOTS, RandomRobot
-from ..senders import make_sender
-from ..training.load import load_run
 from ..viz.render import FORMATS, Episode, Renderer, episode_paths, record, write
-from .common import check_output, run_cli
+from .common import PlayConfig, check_output, check_play, players, run_cli
 
 
 @dataclass
-class RenderConfig:
-    run_dir: Optional[str] = None
-    # "random", "oracle" or "belief"; omitted: the run's learned robot with run_dir, the oracle
-    # planner without (as in cppomdp_rl.cli.evaluate).
-    robot: Optional[str] = None
-    sender: str = "closest"  # without run_dir: a heuristic sender name
+class RenderConfig(PlayConfig):
     episodes: int = 1
     skip: int = 0  # episodes played (not written) before the first one written, which is episode_<skip>
-    seed: int = 12345
     out: str = "episode.gif"  # .gif or .mp4; episode i goes to <stem>_<i><suffix>, outside any run folder
-    overwrite: bool = False  # the episode files may replace existing ones
     fps: float = 4.0
     dpi: int = 80
-    device: str = "cpu"
-    env_backend: str = "auto"
-    env: EnvConfig = field(default_factory=EnvConfig)
 
 
 ConfigStore.instance().store(name="render_schema", node=RenderConfig)
@@ -61,28 +47,19 @@ def check(rc: RenderConfig) -> None:
         raise ValueError(f"episodes={rc.episodes!r} is invalid: must be an integer >= 1")
     if not isinstance(rc.skip, int) or rc.skip < 0:
         raise ValueError(f"skip={rc.skip!r} is invalid: must be an integer >= 0")
-    if not 0 <= rc.seed <= MAX_SEED:
-        raise ValueError(f"seed={rc.seed!r} is invalid: must be an integer in [0, 2**63-1]")
     if Path(rc.out).suffix not in FORMATS:
         raise ValueError(f"out={rc.out!r} is invalid: must end in one of {FORMATS}")
     if not (isinstance(rc.fps, (int, float)) and 0 < rc.fps <= 60):
         raise ValueError(f"fps={rc.fps!r} is invalid: must be in (0, 60]")
     if not isinstance(rc.dpi, int) or not 16 <= rc.dpi <= 400:
         raise ValueError(f"dpi={rc.dpi!r} is invalid: must be an integer in [16, 400]")
-    if rc.robot is not None and rc.robot not in ROBOTS:
-        raise ValueError(f"robot={rc.robot!r} is invalid: must be one of {ROBOTS} (or omitted with run_dir)")
-    check_device(rc.device)
+    check_play(rc, ROBOTS)
     check_output("out", episode_paths(rc.out, rc.skip, rc.episodes), rc.overwrite)
 
 
 def run(rc: RenderConfig) -> list[tuple[Path, Episode]]:
     check(rc)
-    if rc.run_dir:
-        cfg, learned, sender_for = load_run(Path(rc.run_dir), rc.device)
-        env_cfg, sender, name = cfg.env, sender_for(rc.seed), rc.robot or "learned"
-    else:
-        env_cfg, name = rc.env.validate(), rc.robot or "oracle"
-        sender, learned = make_sender(rc.sender, env_cfg, seed=rc.seed), None
+    env_cfg, sender, learned, name, _ = players(rc)
     robot = learned if name == "learned" else RandomRobot(seed=rc.seed) if name == "random" else name
     episodes = record(env_cfg, robot, sender, rc.skip + rc.episodes, rc.seed, rc.device, rc.env_backend)
     renderer, written = Renderer(env_cfg, rc.dpi), []

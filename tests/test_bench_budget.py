@@ -58,3 +58,15 @@ def test_committed_paper_bench_is_the_paper_budget_and_matches_docs():
         assert row["updates_per_batch"] == upb and row["num_envs"] == paper.budget.num_envs
         assert f"| {row['robot_slots_per_s']:,.0f} | ".replace(",", " ") in doc, row["phase_type"]
         assert f"| {row['fraction_of_ceiling']:.0%} |".replace("%", " %") in doc, row["phase_type"]
+
+
+def test_the_timing_window_runs_warmup_untimed_and_at_least_one_timed_step():
+    import time
+
+    from cppomdp_rl.bench.timing import rate
+
+    calls, synced = [], []
+    step = lambda: (calls.append(time.perf_counter()), time.sleep(0.01))  # noqa: E731
+    per_second = rate(step, per_step=3, seconds=0.0, warmup=2, sync=lambda: synced.append(len(calls)))
+    assert len(calls) == 3 and synced == [2, 3]  # two warm-up steps, then one timed, synced at both edges
+    assert 3 / 0.05 < per_second < 3 / 0.009  # one 10 ms step of 3 units, the warm-up not counted

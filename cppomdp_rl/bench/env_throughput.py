@@ -16,13 +16,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import time
 from pathlib import Path
 
 import torch
 
 from ..envs import CPPOMDPEnv, EnvConfig, fused, make_env
 from ..machine import cpu_name
+from .timing import rate
 
 
 def batched_rate(task: str, channel: str, B: int, seconds: float, device: str, backend: str = "auto",
@@ -30,22 +30,16 @@ def batched_rate(task: str, channel: str, B: int, seconds: float, device: str, b
     targets = {"n_targets": 2 * robots} if task == "muling" else {}
     cfg = EnvConfig(task=task, channel=channel, n_robots=robots, **targets).validate()
     env = make_env(cfg, num_envs=B, device=device, seed=0, backend=backend)
-    td = env.reset()
+    state = {"td": env.reset(), "steps": 0}
     actions = [env.full_action_spec.rand() for _ in range(8)]
-    steps, t0 = 0, None
-    while True:
-        td.update(actions[steps % 8])
-        _, td = env.step_and_maybe_reset(td)
-        steps += 1
-        if steps == 5:  # warm-up
-            if device.startswith("cuda"):
-                torch.cuda.synchronize()
-            t0, steps0 = time.perf_counter(), steps
-        if t0 is not None and time.perf_counter() - t0 > seconds:
-            break
-    if device.startswith("cuda"):
-        torch.cuda.synchronize()
-    return B * (steps - steps0) / (time.perf_counter() - t0)
+
+    def step():
+        state["td"].update(actions[state["steps"] % 8])
+        _, state["td"] = env.step_and_maybe_reset(state["td"])
+        state["steps"] += 1
+
+    sync = torch.cuda.synchronize if device.startswith("cuda") else (lambda: None)
+    return rate(step, B, seconds, warmup=5, sync=sync)
 
 
 def loop_rate(task: str, channel: str, B: int, seconds: float, backend: str = "auto") -> float:
@@ -53,13 +47,13 @@ def loop_rate(task: str, channel: str, B: int, seconds: float, backend: str = "a
     n = min(B, 64)  # the per-env cost does not depend on B; 64 envs measure it
     envs = [CPPOMDPEnv(task=task, channel=channel, num_envs=1, seed=i, backend=backend) for i in range(n)]
     tds = [e.reset() for e in envs]
-    slots, t0 = 0, time.perf_counter()
-    while time.perf_counter() - t0 < seconds:
+
+    def step():
         for i, e in enumerate(envs):
             tds[i].update(e.full_action_spec.rand())
             _, tds[i] = e.step_and_maybe_reset(tds[i])
-        slots += n
-    return slots / (time.perf_counter() - t0)
+
+    return rate(step, n, seconds)
 
 
 def main(argv=None):

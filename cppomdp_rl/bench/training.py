@@ -34,6 +34,7 @@ from ..learners import make_learner
 from ..learners.dqn import DQNConfig, DQNLearner
 from ..machine import cpu_name, native_bf16, resolve_precision
 from ..senders.base import CommSlotsOnly
+from .timing import rate
 
 
 def learners(env_cfg: EnvConfig, width: int, upb: dict, dqn: dict | None = None,
@@ -157,12 +158,7 @@ class FlopCount(TorchDispatchMode):
 def gemm_peak(dtype: torch.dtype, n: int = 1024, seconds: float = 0.5) -> float:
     """GFLOP/s of an n×n matmul in `dtype` on this thread count: the roofline's compute peak."""
     a, b = torch.randn(n, n).to(dtype), torch.randn(n, n).to(dtype)
-    a @ b
-    count, t0 = 0, time.perf_counter()
-    while count == 0 or time.perf_counter() - t0 < seconds:
-        a @ b
-        count += 1
-    return 2 * n**3 * count / (time.perf_counter() - t0) / 1e9
+    return rate(lambda: a @ b, 2 * n**3 / 1e9, seconds, warmup=1)
 
 
 def roofline() -> dict:

@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import time
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +23,7 @@ from ..envs import CPPOMDPEnv, EnvConfig
 from ..interop.sb3_vec_env import CPPOMDPVecEnv
 from ..interop.spaces import sender_factory
 from ..machine import cpu_name
+from .timing import rate
 
 SETTINGS = ("muling:centralized:closest", "debris:distributed:aloha", "muling:oracle:silent")
 
@@ -73,13 +73,7 @@ class Vec:
 
 def window(face, B: int, seconds: float) -> float:
     """Robot slots per second over one window of at least `seconds` (after 3 warm-up steps)."""
-    for _ in range(3):
-        face.step()
-    steps, t0 = 0, time.perf_counter()
-    while time.perf_counter() - t0 < seconds:
-        face.step()
-        steps += 1
-    return B * steps / (time.perf_counter() - t0)
+    return rate(face.step, B, seconds, warmup=3)
 
 
 def main(argv=None):

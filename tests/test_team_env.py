@@ -7,6 +7,7 @@ from __future__ import annotations
 import pytest
 import torch
 from _pipeline import compose_cfg
+from tensordict import TensorDict
 
 from cppomdp_rl.envs import CPPOMDPEnv, EnvConfig, TeamEnv, make_env
 from cppomdp_rl.envs.channels import CHANNELS
@@ -236,12 +237,40 @@ def test_a_team_run_refuses_what_it_does_not_cover_before_any_work(override, key
         compose_cfg("+experiment=cc_muling_2robots", "budget=smoke", override)
 
 
-def test_the_belief_planner_and_the_fused_step_refuse_a_team():
-    env = TeamEnv(EnvConfig(n_robots=2), num_envs=1)
-    with pytest.raises(ValueError, match="env.n_robots=2"):
-        BeliefPlanner(env)
+def test_the_fused_step_refuses_a_team():
     with pytest.raises(ValueError, match="backend='fused'"):
         TeamEnv(EnvConfig(n_robots=2), backend="fused")
+
+
+@pytest.mark.parametrize("task", ["muling", "debris"])
+def test_each_robot_of_a_team_plans_alone_on_its_own_belief(task):
+    """The belief planner on a team's [B, L, ...] observation moves robot l as it would move a lone
+    robot with robot l's belief, AoI and cell (its teammates' marks, 2, are not its own)."""
+    env = TeamEnv(EnvConfig(task=task, n_robots=3, n_targets=4 if task == "muling" else 2,
+                            targets_left_in_obs=True), num_envs=16, seed=2)
+    td, planner, g = env.reset(), BeliefPlanner(env), torch.Generator().manual_seed(0)
+    for _ in range(12):  # a few slots in, so that beliefs and AoIs differ between robots
+        td.set(("robot", "action"), torch.randint(4, (16, 3), generator=g))
+        td.set(("sensors", "action"), torch.zeros(16, env.cfg.n_sensors, dtype=torch.long))
+        td = env.step(td).get("next")
+    team_moves = planner(td.clone()).get(("robot", "action"))
+    assert team_moves.shape == (16, 3)
+    for robot in range(3):
+        alone = td.get(("robot", "observation"))[:, robot].clone()
+        alone[:, 2][alone[:, 2] == 2] = 0  # only itself on the position channel
+        lone = TensorDict({"robot": TensorDict({"observation": alone}, batch_size=[16])}, batch_size=[16])
+        moves = planner(lone).get(("robot", "action"))
+        assert torch.equal(moves, team_moves[:, robot]), robot
+
+
+def test_a_team_is_evaluated_with_the_belief_planner():
+    from cppomdp_rl.senders import make_sender
+    from cppomdp_rl.training.evaluation import evaluate
+
+    cfg = EnvConfig(task="muling", n_robots=2, n_targets=4).validate()
+    res = evaluate(cfg, "belief", make_sender("closest", cfg), 24, 8, seed=1, backend="torch")
+    assert res["episodes"] == 24 and len(res["robot_n_step_p50"]) == 2
+    assert res["success_rate"] > 0  # two planners on CC's blocks finish some of 24 missions
 
 
 def test_a_team_experiment_is_named_for_its_team():

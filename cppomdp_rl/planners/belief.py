@@ -17,6 +17,10 @@ partial information, and a learned robot far behind it (partial-information muli
 `budget=laptop`) is short of learning, not of information. It is not optimal: a learned robot
 can beat it (CJCC debris). Written by hand because it is the experiment's instrument, not a
 learner; batched over grids like the oracle planner (BFS fields, no loop).
+
+In a team (env.n_robots > 1) every robot plans alone on its own belief and AoI, as the oracle
+planner's robots do on the true map: its own cell is the one marked 1, teammates (2) are not
+avoided, and it only moves (robots that may send, env.robots_send="learned", never do).
 """
 
 from __future__ import annotations
@@ -38,21 +42,20 @@ class BeliefPlanner(TensorDictModuleBase):
         super().__init__()
         if not staleness >= 0:
             raise ValueError(f"staleness={staleness!r} is invalid: must be >= 0")
-        if env.cfg.n_robots != 1:
-            raise ValueError(f"the belief planner drives one robot: env.n_robots={env.cfg.n_robots} needs the oracle "
-                             "planner or a learned team")
         self.env, self.staleness = env, float(staleness)
 
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
         env, grid = self.env, self.env.grid
-        obs = tensordict.get(("robot", "observation"))  # [B, 4, N, N] uint8
-        N = obs.shape[-1]
+        obs = tensordict.get(("robot", "observation"))  # [B, 4, N, N] uint8; a team's [B, L, 4, N, N]
+        lead, N = obs.shape[:-3], obs.shape[-1]
+        obs = obs.reshape(-1, *obs.shape[-3:])  # a team's robots as rows: each plans alone
         belief, aoi = obs[:, 0].flatten(1), obs[:, 1].flatten(1).float()
-        here = obs[:, 2].flatten(1).argmax(-1)
-        vessel = obs[:, 3].flatten(1).argmax(-1)
+        here = (obs[:, 2] == 1).flatten(1).to(torch.uint8).argmax(-1)  # its own cell (a teammate's is 2)
+        vessel = (obs[:, 3] > 0).flatten(1).to(torch.uint8).argmax(-1)  # > 1 with the count of targets left
         passable = obs[:, 0] != OBSTACLE
         from_here = distance_fields(passable, here).flatten(1).float()  # path lengths from the robot
         left = env.scenario.remaining() > 0  # the count only, never the targets' positions
+        left = left.repeat_interleave(obs.shape[0] // left.shape[0])  # the team's count, for each robot
 
         seen = belief == TARGET
         far = torch.finfo(torch.float32).max
@@ -66,5 +69,5 @@ class BeliefPlanner(TensorDictModuleBase):
         nxt = pos[:, None, :] + grid.moves[None]  # [B, 4, 2]
         cost = to_goal.gather(1, grid.cell_id(nxt.clamp(0, N - 1)))
         cost = torch.where(grid.inside(nxt), cost, to_goal.max() + 1)
-        tensordict.set(("robot", "action"), cost.argmin(-1))  # first minimum: fixed tie-break order
+        tensordict.set(("robot", "action"), cost.argmin(-1).reshape(lead))  # first minimum: fixed tie-break order
         return tensordict

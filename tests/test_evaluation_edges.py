@@ -158,3 +158,17 @@ def test_networks_run_only_on_grids_still_playing_and_the_results_do_not_change(
     for key in ("n_step_all", "success_rate", "transmissions_per_comm_slot", "collisions_per_comm_slot",
                 "heatmap_visits", "heatmap_blocks"):
         assert skipped[key] == everywhere[key], key
+
+
+def test_a_random_robot_plays_every_grid_so_its_episodes_stay_as_they_were(monkeypatch):
+    """Its moves are drawn per grid: on fewer grids it would draw other numbers for the live ones."""
+    from cppomdp_rl.planners import RandomRobot
+    from cppomdp_rl.training import evaluation
+
+    cfg = EnvConfig(task="debris", channel="centralized")
+    run = lambda: evaluation.evaluate(cfg, RandomRobot(seed=4), make_sender("closest", cfg), 40, 16, seed=3)  # noqa: E731
+    skipped = run()
+    monkeypatch.setattr(evaluation, "OnLiveGrids", lambda module: module)
+    everywhere = run()
+    assert skipped["heatmap_visits"] == everywhere["heatmap_visits"]  # the cells its moves took it to
+    assert skipped["n_step_all"] == everywhere["n_step_all"]

@@ -86,6 +86,7 @@ class RandomRobot(TensorDictModuleBase):
 
     in_keys = [("robot", "observation")]
     out_keys = [("robot", "action")]
+    stochastic = True  # draws per grid: run on every grid (training/evaluation.OnLiveGrids)
 
     def __init__(self, seed: int = 0):
         super().__init__()

@@ -83,8 +83,8 @@ class OnLiveGrids(TensorDictModuleBase):
 
     A grid that has played its quota stays frozen, and the env ignores its actions; near the end of
     an evaluation most grids are (of 10 000 episodes on 1 000 grids, 25-40 % of the grid-slots), so
-    the networks need not run there. Frozen grids get zeros. Not for random senders: a smaller
-    batch would change the random numbers the live grids draw.
+    the networks need not run there. Frozen grids get zeros. Not for what draws random numbers per
+    grid (ALOHA, RC, the random robot: `stochastic`): on fewer grids the live ones would draw others.
     """
 
     def __init__(self, module: TensorDictModuleBase):
@@ -144,7 +144,7 @@ def evaluate(
         if robot not in PLANNERS:
             raise ValueError(f"robot={robot!r} is unknown: choose a policy module or one of {sorted(PLANNERS)}")
         robot = PLANNERS[robot](env)
-    else:  # a network: only where a grid still plays (a planner reads the whole env)
+    elif not getattr(robot, "stochastic", False):  # only where a grid still plays (a planner reads the whole env)
         robot = OnLiveGrids(robot)
     if isinstance(sender, CommSlotsOnly):  # learned senders are greedy here
         sender = OnLiveGrids(sender)

@@ -30,13 +30,14 @@ def batched_rate(task: str, channel: str, B: int, seconds: float, device: str, b
     targets = {"n_targets": 2 * robots} if task == "muling" else {}
     cfg = EnvConfig(task=task, channel=channel, n_robots=robots, **targets).validate()
     env = make_env(cfg, num_envs=B, device=device, seed=0, backend=backend)
-    state = {"td": env.reset(), "steps": 0}
+    td, steps = env.reset(), 0
     actions = [env.full_action_spec.rand() for _ in range(8)]
 
     def step():
-        state["td"].update(actions[state["steps"] % 8])
-        _, state["td"] = env.step_and_maybe_reset(state["td"])
-        state["steps"] += 1
+        nonlocal td, steps
+        td.update(actions[steps % 8])
+        _, td = env.step_and_maybe_reset(td)
+        steps += 1
 
     sync = torch.cuda.synchronize if device.startswith("cuda") else (lambda: None)
     return rate(step, B, seconds, warmup=5, sync=sync)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Callable, NamedTuple, Optional
 
 from omegaconf import OmegaConf
 
@@ -40,18 +40,27 @@ def check_play(pc: PlayConfig, robots: tuple[str, ...]) -> None:
         raise ValueError(f"robot={pc.robot!r} is invalid: must be one of {robots} (or omitted with run_dir)")
 
 
-def players(pc: PlayConfig, seed_of=lambda cfg, seed: seed):
-    """(env config, sender, learned robot policy or None, robot name, load_run's (run config, sender
-    factory) or None). `seed_of(run config, pc.seed)` picks the sender's seed for a run (its own test
+class Players(NamedTuple):
+    env: EnvConfig
+    sender: object  # the sender module
+    learned: Optional[object]  # the run's greedy robot policy; None without run_dir
+    name: str  # the robot: "learned", or a planner's / a reference's name
+    seed: int  # the sender's (and the test grids') seed
+    run: Optional[tuple]  # load_run's (run config, sender factory); None without run_dir
+
+
+def players(pc: PlayConfig, seed_of=lambda cfg, seed: seed) -> Players:
+    """Who plays, from `pc`. `seed_of(run config, pc.seed)` picks the seed for a run (its own test
     grids, say)."""
     from ..senders import make_sender
     from ..training.load import load_run
 
     if pc.run_dir:
         cfg, learned, sender_for = load_run(Path(pc.run_dir), pc.device)
-        return cfg.env, sender_for(seed_of(cfg, pc.seed)), learned, pc.robot or "learned", (cfg, sender_for)
+        seed = seed_of(cfg, pc.seed)
+        return Players(cfg.env, sender_for(seed), learned, pc.robot or "learned", seed, (cfg, sender_for))
     env_cfg = pc.env.validate()
-    return env_cfg, make_sender(pc.sender, env_cfg, seed=pc.seed), None, pc.robot or "oracle", None
+    return Players(env_cfg, make_sender(pc.sender, env_cfg, seed=pc.seed), None, pc.robot or "oracle", pc.seed, None)
 
 
 def hydra_entry(main: Callable) -> None:

@@ -74,8 +74,7 @@ def run(ec: EvaluateConfig) -> dict:
     if not 0 <= ec.train_seed <= MAX_SEED:
         raise ValueError(f"train_seed={ec.train_seed!r} is invalid: must be an integer in [0, 2**63-1]")
     seed_of = lambda cfg, seed: evaluation_seed(cfg.seed) if ec.run_test_grids else seed  # noqa: E731
-    env_cfg, sender, learned, name, loaded = players(ec, seed_of)
-    seed = seed_of(loaded[0], ec.seed) if loaded else ec.seed
+    env_cfg, sender, learned, name, seed, loaded = players(ec, seed_of)
     if loaded:
         experiment = loaded[0].experiment
         label = f"{experiment} (learned)" if name == "learned" else f"{experiment}: {name} robot, the run's sender"

@@ -59,7 +59,7 @@ def check(rc: RenderConfig) -> None:
 
 def run(rc: RenderConfig) -> list[tuple[Path, Episode]]:
     check(rc)
-    env_cfg, sender, learned, name, _ = players(rc)
+    env_cfg, sender, learned, name, _, _ = players(rc)
     robot = learned if name == "learned" else RandomRobot(seed=rc.seed) if name == "random" else name
     episodes = record(env_cfg, robot, sender, rc.skip + rc.episodes, rc.seed, rc.device, rc.env_backend)
     renderer, written = Renderer(env_cfg, rc.dpi), []

@@ -155,14 +155,14 @@ def evaluate(
     team += tuple(getattr(env, "send_counts", ()))  # robots that send (TeamEnv): per robot
     rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions", *link, *team)}
     repeats = RepeatCounter(num_envs, env.device) if env.channel.action_is_block else None
-    td = env.reset()
+    td, live = env.reset(), played < quota
     with set_exploration_type(ExplorationType.DETERMINISTIC):
-        while bool((played < quota).any()):
-            policy(td.set(LIVE, played < quota))
+        while bool(live.any()):
+            policy(td.set(LIVE, live))
             if repeats is not None:
-                repeats.observe(td, played < quota)
+                repeats.observe(td, live)
             nxt = env.step(td).get("next")
-            done = nxt.get("done").squeeze(-1) & (played < quota)
+            done = nxt.get("done").squeeze(-1) & live
             if repeats is not None:
                 repeats.episode_ended(done)
             if done.any():
@@ -170,11 +170,12 @@ def evaluate(
                 for k in rows:
                     rows[k].append(ep.get(k).squeeze(-1).cpu())
                 played += done.long()
-                again = done & (played < quota)
+                live = played < quota
+                again = done & live
                 if again.any():
                     nxt.set("_reset", again[:, None])
                     nxt = env.reset(nxt)
-            td = nxt.exclude("_reset", LIVE)
+            td = nxt.exclude("_reset")
     arr = {k: torch.cat(v).numpy().astype(float) for k, v in rows.items()}
     out = summarize(arr["n_step"], arr["success"], arr["transmissions"], arr["collisions"], env_cfg.K_p)
     if link:  # deliveries the channel made, and of them lost on the link and delivered late

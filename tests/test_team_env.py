@@ -4,6 +4,7 @@ deliveries, shared success) on hand-made grids; and what a team config refuses."
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import torch
 from _pipeline import compose_cfg
@@ -145,6 +146,22 @@ def test_the_team_succeeds_when_the_last_robot_docks():
     assert out.get(("episode", "robot_docked"))[0].tolist() == [True, True]
 
 
+def test_each_robot_is_credited_with_the_targets_it_visits_and_a_reset_clears_them():
+    env, _ = team(n_targets=3)
+    td = place(env, [(3, 5), (8, 5)], targets=[(4, 5), (9, 5), (9, 5)], active=[True, True, True])
+    env.ep_targets.zero_()  # whatever the reset's own grid had visited
+    out = step(env, td, [RIGHT, RIGHT])  # robot 1's cell holds two targets
+    assert out.get(("episode", "robot_targets"))[0].tolist() == [1, 2] and not env.scenario.active.any()
+    out.set("_reset", torch.ones(1, 1, dtype=torch.bool))
+    fresh = env.reset(out).get(("episode", "robot_targets"))
+    assert fresh.sum() == (~env.scenario.active).sum()  # only what was drawn on a start cell (was 3)
+    # A target on the vessel's cell that two robots enter together counts once, for the first.
+    td = place(env, [(5, 11), (7, 11)], vessel=(6, 11), targets=[(6, 11), (0, 0), (0, 0)], active=[True, False, False])
+    env.ep_targets.zero_()
+    out = step(env, td, [RIGHT, LEFT])
+    assert out.get(("episode", "robot_targets"))[0].tolist() == [1, 0] and bool(out.get("terminated"))
+
+
 def test_every_robot_receives_the_delivered_block_and_keeps_its_own_field_of_view():
     env, _ = team(n_targets=1)
     td = place(env, [(0, 0), (11, 0)], targets=[(5, 5)], active=[True])
@@ -271,6 +288,19 @@ def test_a_team_is_evaluated_with_the_belief_planner():
     res = evaluate(cfg, "belief", make_sender("closest", cfg), 24, 8, seed=1, backend="torch")
     assert res["episodes"] == 24 and len(res["robot_n_step_p50"]) == 2
     assert res["success_rate"] > 0  # two planners on CC's blocks finish some of 24 missions
+    # Every target is visited once, by one robot: all four on a success, some on a failure.
+    visits = sum(res["robot_targets_mean"])
+    assert 4 * res["success_rate"] <= visits <= 4 and 0.5 <= res["target_lead_share"] <= 1
+
+
+def test_the_target_split_reads_each_episodes_visits_per_robot():
+    from cppomdp_rl.training.evaluation import target_split
+
+    split = target_split(np.array([[2, 2], [4, 0], [0, 0], [3, 1]]))
+    assert split["robot_targets_mean"] == [2.25, 0.75]
+    assert split["target_lead_share"] == pytest.approx((0.5 + 1 + 0.75) / 3)  # the episode without visits is left out
+    assert split["targets_every_robot_rate"] == 0.5
+    assert target_split(np.zeros((3, 2)))["target_lead_share"] is None
 
 
 def test_a_team_experiment_is_named_for_its_team():

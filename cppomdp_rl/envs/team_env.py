@@ -16,6 +16,7 @@ The scenarios and channels are the single-robot env's; what a team adds is writt
                                                        as in the single-robot env
     ("episode", "robot_n_step") long  [B, L]           the slot each robot docked (the last slot if never)
     ("episode", "robot_docked") bool  [B, L]           whether it docked
+    ("episode", "robot_targets") long [B, L]           the targets it visited (muling)
     ("episode", "robot_...")    long  [B, L]           with robots that send (env.robots_send): its
                                                        communication slots, transmissions, deliveries,
                                                        and news (RobotSenders.COUNTERS)
@@ -94,6 +95,7 @@ class TeamEnv(EnvBase):
         self.belief = z(B, L, N2, dtype=torch.uint8)
         self.aoi = torch.full((B, L, N2), self.cfg.aoi_max, dtype=torch.uint8, device=dev)
         self.docked, self.docked_at = z(B, L, dtype=torch.bool), z(B, L)
+        self.ep_targets = z(B, L)  # targets each robot visited this episode: do the robots split them?
         self.terminated = torch.ones(B, dtype=torch.bool, device=dev)  # nothing started yet
         self.truncated = z(B, dtype=torch.bool)
         self.window_collided = z(B, G, dtype=torch.bool)
@@ -127,7 +129,8 @@ class TeamEnv(EnvBase):
             sensors=Composite(observation=Bounded(0, top, shape=(B, G, 5, N, N), dtype=torch.uint8, device=dev),
                               comm_slot=flag(B, G, 1), shape=(B, G)),
             episode=Composite(n_step=count(), success=flag(B, 1), transmissions=count(), collisions=count(),
-                              deliveries=count(), robot_n_step=count(B, L), robot_docked=flag(B, L), shape=(B,),
+                              deliveries=count(), robot_n_step=count(B, L), robot_docked=flag(B, L),
+                              robot_targets=count(B, L), shape=(B,),
                               **{k: count(B, L) for k in self.send_counts},
                               **({"lost": count(), "delayed": count()} if self.link is not None else {}),
                               **{"return": Unbounded(shape=(B, 1), device=dev)}),
@@ -202,8 +205,9 @@ class TeamEnv(EnvBase):
         self.pos = self.pos.index_put((rows,), torch.stack([start_x, torch.zeros_like(start_x)], -1))
         self.vessel = self.vessel.index_put((rows,), torch.stack([vessel_x, torch.full_like(vessel_x, N - 1)], -1))
         self.scenario.reset(rows, self.pos[:, 0], self.rng)
-        self.scenario.visit(self.pos, mask[:, None].expand(B, self.L))  # a target drawn on a start cell
         keep = ~mask
+        # a target drawn on a start cell is that robot's
+        self.ep_targets = self.ep_targets * keep[:, None] + self.scenario.visit(self.pos, mask[:, None].expand(B, self.L))
         self.k, self.ep_tx, self.ep_coll, self.ep_deliv = (t * keep for t in (self.k, self.ep_tx, self.ep_coll, self.ep_deliv))
         self.ep_return = self.ep_return * keep
         self.terminated, self.truncated = self.terminated & keep, self.truncated & keep
@@ -258,7 +262,7 @@ class TeamEnv(EnvBase):
             back = self.scenario.progress(attempted, self.pos, action ^ 1, self.vessel, here)
             chi_net = chi_net - (moved & back).float()
         self.pos = torch.where(moved[..., None], attempted, self.pos)
-        self.scenario.visit(self.pos, out)
+        self.ep_targets = self.ep_targets + self.scenario.visit(self.pos, out)
         docking = out & self.scenario.complete()[:, None] & same_cell(self.pos, self.vessel[:, None])
         self.docked = self.docked | docking
         self.docked_at = torch.where(docking, self.k[:, None] + 1, self.docked_at)
@@ -272,7 +276,7 @@ class TeamEnv(EnvBase):
         self.k = self.k + live.long()
         drift = live & ~success & (self.k % cfg.K_p == 0)
         self.scenario.drift(drift, self.rng)
-        self.scenario.visit(self.pos, drift[:, None] & ~self.docked)  # a target that drifts onto a robot
+        self.ep_targets = self.ep_targets + self.scenario.visit(self.pos, drift[:, None] & ~self.docked)  # drifts onto a robot
         self.map = self.scenario.true_map(grid.cell_id(self.pos))
 
         # 3. The channel (with the robots' own messages), then each robot's own sensing; the grids
@@ -360,7 +364,7 @@ class TeamEnv(EnvBase):
         episode = {"n_step": n_step, "success": self.terminated.unsqueeze(1), "return": self.ep_return.unsqueeze(1),
                    "transmissions": self.ep_tx.unsqueeze(1), "collisions": self.ep_coll.unsqueeze(1),
                    "deliveries": self.ep_deliv.unsqueeze(1), "robot_n_step": robot_n_step,
-                   "robot_docked": self.docked.clone()}
+                   "robot_docked": self.docked.clone(), "robot_targets": self.ep_targets.clone()}
         episode.update({k: v.clone() for k, v in self.send_counts.items()})
         if self.link is not None:
             episode["lost"], episode["delayed"] = self.ep_lost.unsqueeze(1), self.ep_delayed.unsqueeze(1)

@@ -104,6 +104,10 @@ def study_page(name: str, root: Path, page: Path) -> str:
     if sending:  # a team's robots that send (envs/channels/robot_senders.py), mean over the robots
         lines[-2] = lines[-2][:-len(" train min |")] + " robot messages / episode (delivered) | send rate with / without news | train min |"
         lines[-1] += "---|---|"
+    split = any(r["evaluation"].get("target_lead_share") is not None for r in results)
+    if split:  # a muling team: how its robots shared the targets (training/evaluation.target_split)
+        lines[-2] = lines[-2][:-len(" train min |")] + " targets per robot (lead robot's share) | train min |"
+        lines[-1] += "---|"
     repeats = any("block_repeat_rate" in r["evaluation"] for r in results)
     if repeats:  # the centralized sender's repeats (cppomdp_rl/training/evaluation.py), where a run has them
         lines[-2] = lines[-2][:-len(" train min |")] + " block repeats | train min |"
@@ -131,6 +135,7 @@ def study_page(name: str, root: Path, page: Path) -> str:
             + (follows_cell(follow) if show_follows else "")
             + (q_gap_cells(path.parent / "q_gap.json") if q_gap else "")
             + (robot_sending_cells(ev) if sending else "")
+            + (target_split_cell(ev) if split else "")
             + (f"{ev['block_repeat_rate']:.1%} | " if "block_repeat_rate" in ev else "— | " if repeats else "")
             + f"{r['train_wall_s'] / 60:.1f} |")
     several = {key: dirs for key, dirs in groups.items() if len(dirs) > 1}
@@ -199,6 +204,14 @@ def robot_sending_cells(ev: dict) -> str:
              for k in ("robot_send_rate_with_news", "robot_send_rate_without_news")]
     return (f"{mean('robot_transmissions_mean'):.2f} ({mean('robot_deliveries_mean'):.2f}) | "
             + " / ".join("—" if r is None else f"{r:.1%}" for r in rates) + " | ")
+
+
+def target_split_cell(ev: dict) -> str:
+    """Each robot's targets per episode and the lead robot's share of an episode's visits; a dash
+    for a run without them (one robot, debris, or a run evaluated before they were counted)."""
+    if ev.get("target_lead_share") is None:
+        return "— | "
+    return " / ".join(f"{t:.2f}" for t in ev["robot_targets_mean"]) + f" ({ev['target_lead_share']:.0%}) | "
 
 
 def q_gap_cells(path: Path) -> str:

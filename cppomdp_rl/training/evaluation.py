@@ -18,6 +18,9 @@ from ..senders.base import CommSlotsOnly
 
 PERCENTILES = (5, 25, 50, 75, 95)
 LIVE = "_live"  # [B] bool: the grid has not yet played its quota
+# A team's episode keys per robot (TeamEnv): the slot it docked (the episode's last if never), whether
+# it did, and the targets it visited (muling).
+TEAM_KEYS = ("robot_n_step", "robot_docked", "robot_targets")
 
 
 def evaluation_seed(seed: int) -> int:
@@ -106,12 +109,23 @@ class OnLiveGrids(TensorDictModuleBase):
         return tensordict
 
 
+def target_split(targets: np.ndarray) -> dict:
+    """How a team shared the targets, from each episode's visits per robot [episodes, L]: each
+    robot's mean per episode; the lead robot's share of an episode's visits (1/L: an even split, 1:
+    one robot visits them all; None when no episode had a visit); how often every robot visited one."""
+    total = targets.sum(1)
+    some = total > 0
+    lead = float((targets.max(1)[some] / total[some]).mean()) if some.any() else None
+    return {"robot_targets_mean": targets.mean(0).tolist(), "target_lead_share": lead,
+            "targets_every_robot_rate": float((targets > 0).all(1).mean())}
+
+
 @torch.no_grad()
 def robot_sending(arr: dict) -> dict:
     """Per robot: its messages per episode, sent and delivered, and how often it sends at a
     communication slot when its view holds news for a teammate and when it does not (None where it
     never had such a slot). A sender that reads its view sends more with news; ALOHA sends alike."""
-    total = {k: arr[k].sum(0) for k in arr if k.startswith("robot_") and k not in ("robot_n_step", "robot_docked")}
+    total = {k: arr[k].sum(0) for k in arr if k.startswith("robot_") and k not in TEAM_KEYS}
     plain_slots = total["robot_comm_slots"] - total["robot_news_slots"]
     plain_tx = total["robot_transmissions"] - total["robot_news_transmissions"]
     rate = lambda tx, slots: [float(t / n) if n else None for t, n in zip(tx, slots)]  # noqa: E731
@@ -151,7 +165,7 @@ def evaluate(
     policy = TensorDictSequential(robot, sender)
     played = torch.zeros(num_envs, dtype=torch.long, device=env.device)
     link = ("deliveries", "lost", "delayed") if env.link is not None else ()  # the link's counters
-    team = ("robot_n_step", "robot_docked") if env_cfg.n_robots > 1 else ()  # the slot each robot docked
+    team = TEAM_KEYS[:2 + (env_cfg.task == "muling")] if env_cfg.n_robots > 1 else ()  # per robot (TeamEnv)
     team += tuple(getattr(env, "send_counts", ()))  # robots that send (TeamEnv): per robot
     rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions", *link, *team)}
     repeats = RepeatCounter(num_envs, env.device) if env.channel.action_is_block else None
@@ -186,6 +200,8 @@ def evaluate(
     if team:  # per robot: the median slot it docked (the episode's last when it never did) and how often it did
         out["robot_n_step_p50"] = np.median(arr["robot_n_step"], 0).tolist()
         out["robot_docked_rate"] = arr["robot_docked"].mean(0).tolist()
+    if "robot_targets" in arr:  # muling: do the robots split the targets?
+        out.update(target_split(arr["robot_targets"]))
     if "robot_transmissions" in arr:  # robots that send: per robot, over the test episodes
         out.update(robot_sending(arr))
     heat = env.heatmaps()

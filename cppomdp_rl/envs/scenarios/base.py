@@ -55,9 +55,11 @@ class Scenario(abc.ABC):
         each robot's own, on the team's task state.
         """
 
-    def visit(self, pos: torch.Tensor, mask: torch.Tensor) -> None:
+    def visit(self, pos: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
         """Marks as visited the targets that share the robot's cell (rows where `mask`); a team's
-        `pos` [B, L, 2] and `mask` [B, L]: any of its robots."""
+        `pos` [B, L, 2] and `mask` [B, L]: any of its robots. Returns, shaped as `mask` (long), how
+        many targets each robot visited now (a target two robots reach at once counts for the first)."""
+        return torch.zeros_like(mask, dtype=torch.long)
 
     def remaining(self) -> torch.Tensor:
         """[B] long: targets still to visit (0 for a task without targets)."""

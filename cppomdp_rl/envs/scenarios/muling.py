@@ -32,9 +32,11 @@ class Muling(Scenario):
 
     def visit(self, pos, mask):
         if pos.dim() == 2:  # one robot: [B, 2], [B]
-            pos, mask = pos[:, None], mask[:, None]
-        here = same_cell(self.targets[:, :, None], pos[:, None])  # [B, T, robots]
-        self.active = self.active & ~(here & mask[:, None]).any(-1)
+            return self.visit(pos[:, None], mask[:, None])[:, 0]
+        here = same_cell(self.targets[:, :, None], pos[:, None]) & mask[:, None]  # [B, T, robots]
+        now = self.active[..., None] & here
+        self.active = self.active & ~here.any(-1)
+        return (now & (now.cumsum(-1) == 1)).sum(1)  # [B, robots]: each target to the first robot on it
 
     def remaining(self):
         return self.active.sum(-1)

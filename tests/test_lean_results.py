@@ -46,9 +46,11 @@ def test_keep_copies_the_policies_and_figures_only_when_asked(tmp_path):
     results = ["config.yaml", "n_step_test.npy", "results.json", "training_curves.npz"]
     assert tree(tmp_path / "with") == sorted([*results, "checkpoints/policy.pt", "figures/heatmaps.png"])
     assert tree(tmp_path / "without") == results and not (tmp_path / "without" / "checkpoints").exists()
+    study.keep(run, tmp_path / "no_curves", policies=False, curves=False)
+    assert tree(tmp_path / "no_curves") == [f for f in results if f != "training_curves.npz"]
 
 
-def test_collect_follows_keep_policies(tmp_path, monkeypatch):
+def test_collect_follows_keep_policies_and_keep_curves(tmp_path, monkeypatch):
     monkeypatch.setattr(study, "write_outputs", lambda *a, **k: None)  # the report and page need real runs
     monkeypatch.setattr(study, "add_provenance", lambda *a, **k: None)
     for name in ("a", "b"):
@@ -60,11 +62,16 @@ def test_collect_follows_keep_policies(tmp_path, monkeypatch):
     assert study.study_setting("b", "keep_policies", True) is True
     assert study.collect("b", tmp_path / "runs", tmp_path / "kept", None) == ["r"]
     assert (tmp_path / "kept" / "b" / "r" / "checkpoints" / "policy.pt").is_file()
+    assert (tmp_path / "kept" / "b" / "r" / "training_curves.npz").is_file()
+    fake_run(tmp_path / "runs" / "c" / "r")
+    assert study.collect("c", tmp_path / "runs", tmp_path / "kept", None, keep_curves=False) == ["r"]
+    assert not (tmp_path / "kept" / "c" / "r" / "training_curves.npz").exists()
+    assert (tmp_path / "kept" / "c" / "r" / "n_step_test.npy").is_file()
 
 
 def test_the_study_a_run_belongs_to_is_not_part_of_its_identity():
     cfg = TrainConfig()
-    lean = StudyRunConfig(study=StudyConfig(name="s", run="r", keep_policies=False, summary="m:f"))
+    lean = StudyRunConfig(study=StudyConfig(name="s", run="r", keep_policies=False, keep_curves=False, summary="m:f"))
     assert run_identity(lean) == run_identity(cfg)  # a stopped run resumes whatever the study keeps
     lean.seed = 1
     assert run_identity(lean) != run_identity(cfg)

@@ -17,6 +17,9 @@ study:
   run: ${experiment}_s${seed}
   summary: cppomdp_rl.studies.reproduction:summarize
   keep_policies: false  # results only (docs/results_policy.md)
+  # and no training curves: a JCC run's two 500 000-episode sensor phases take ~1 MB (the runs of the
+  # benchmarks, kept first, have theirs: Fig. 5 draws those)
+  keep_curves: false
 budget:
   planner_n_test: ${seed0_else:${seed},0,1000}  # the oracle planner on N_test episodes at seed 0
 env:

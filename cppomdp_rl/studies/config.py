@@ -26,6 +26,9 @@ class StudyConfig:
     stopped_dir: str = "experiments/stopped"
     # a kept run keeps its greedy policies (checkpoints/policy.pt); false: results only (docs/results_policy.md)
     keep_policies: bool = True
+    # a kept run keeps every training episode's N_step (training_curves.npz: ~90 kB a 100 000-episode
+    # phase, 0.5 MB a 500 000-episode sensor phase); false: not (docs/results_policy.md)
+    keep_curves: bool = True
     page: Optional[str] = "docs/results"  # the study's generated page, <page>/<name>.md; null: none
     # 'module:function' called with the study's results folder after its page (reproduce: the paper's table)
     summary: Optional[str] = None

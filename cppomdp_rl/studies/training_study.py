@@ -11,7 +11,8 @@ experiment and its overrides each.
 Each run trains in `<study.runs_dir>/<name>/<run>/` (checkpoints with replay buffers, TensorBoard:
 not for the repository). When the sweep ends, `StudyCallback` keeps every finished run's small
 artefacts in `<study.results_dir>/<name>/<run>/` (with its greedy policies unless the study sets
-`study.keep_policies: false`, docs/results_policy.md) and writes the study's report there and its
+`study.keep_policies: false`, and its training curves unless `study.keep_curves: false`,
+docs/results_policy.md) and writes the study's report there and its
 page, `<study.page>/<name>.md` (cppomdp_rl/studies/report.py), then calls the study's own summary, if it
 names one (`study.summary`: the reproduction's table and figures, cppomdp_rl/studies/reproduction.py), and
 adds an entry to its PROVENANCE.md: when, the command, the commit, the machine, the runs it kept.
@@ -101,16 +102,17 @@ def set_aside_unstarted(run_dir: Path) -> None:
         print(f"{run_dir} had no checkpoint: moved to {aside}, starting afresh", flush=True)
 
 
-def keep(run_dir: Path, dest: Path, policies: bool = True) -> None:
+def keep(run_dir: Path, dest: Path, policies: bool = True, curves: bool = True) -> None:
     """The small artefacts of a finished run, for the repository: no replay-buffer checkpoint and
     no TensorBoard log; with `policies`, its greedy policies (checkpoints/policy.pt) and its own
-    figures, without them its results only (docs/results_policy.md). Written beside `dest` and
-    renamed into place, so a kept run is whole."""
+    figures, without them its results only; with `curves`, every training episode's N_step
+    (training_curves.npz) (docs/results_policy.md). Written beside `dest` and renamed into place,
+    so a kept run is whole."""
     tmp = dest.with_name(f".{dest.name}.keeping")
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir(parents=True)
     for f in KEPT_FILES:
-        if (run_dir / f).is_file():
+        if (run_dir / f).is_file() and (curves or f != "training_curves.npz"):
             shutil.copy2(run_dir / f, tmp / f)
     if policies:
         (tmp / "checkpoints").mkdir()
@@ -163,20 +165,23 @@ def write_outputs(name: str, out: Path, page_dir: Optional[Path], summary: Optio
 
 def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Path],
             summary: Optional[str] = None, command: Optional[str] = None,
-            stopped_root: Optional[Path] = None, keep_policies: Optional[bool] = None) -> list[str]:
+            stopped_root: Optional[Path] = None, keep_policies: Optional[bool] = None,
+            keep_curves: Optional[bool] = None) -> list[str]:
     """Keeps the study's finished runs that are not kept yet, then writes its report and page and
     calls its `summary` function. Returns the names of the runs it kept. A kept run's packed copy in
-    `stopped_root/<name>/` (if given) is removed: it is finished. `keep_policies` None: the
-    `study.keep_policies` of conf/study/<name>.yaml (default true)."""
+    `stopped_root/<name>/` (if given) is removed: it is finished. `keep_policies`, `keep_curves`
+    None: the `study.keep_policies`, `study.keep_curves` of conf/study/<name>.yaml (default true)."""
     if keep_policies is None:
         keep_policies = bool(study_setting(name, "keep_policies", True))
+    if keep_curves is None:
+        keep_curves = bool(study_setting(name, "keep_curves", True))
     out = results_dir / name
     newly = []
     for results in sorted((runs_dir / name).glob("*/results.json")):
         run = results.parent
         if not (out / run.name / "results.json").is_file():
             out.mkdir(parents=True, exist_ok=True)
-            keep(run, out / run.name, policies=keep_policies)
+            keep(run, out / run.name, policies=keep_policies, curves=keep_curves)
             newly.append(run.name)
         if stopped_root is not None and (stopped_root / name / run.name).is_dir():
             shutil.rmtree(stopped_root / name / run.name)
@@ -216,7 +221,8 @@ class StudyCallback(Callback):
         if s.name is None:
             return
         newly = collect(s.name, Path(s.runs_dir), Path(s.results_dir), Path(s.page) if s.page else None,
-                        s.summary, stopped_root=Path(s.stopped_dir), keep_policies=s.get("keep_policies", True))
+                        s.summary, stopped_root=Path(s.stopped_dir), keep_policies=s.get("keep_policies", True),
+                        keep_curves=s.get("keep_curves", True))
         print(f"study {s.name}: kept {len(newly)} new run(s) in {Path(s.results_dir) / s.name}"
               + (f"; page {Path(s.page) / (s.name + '.md')}" if s.page else ""))
 

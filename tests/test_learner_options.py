@@ -106,6 +106,19 @@ def test_layer_norm_makes_the_head_blind_to_the_trunks_scale(layer_norm):
     assert (change < 1e-3) if layer_norm else (change > 0.5), change
 
 
+def test_the_learning_rate_falls_linearly_to_lr_end_over_the_phase_and_a_reload_keeps_it():
+    decaying, constant = learner(lr_end=1e-5), learner()
+    lr = lambda l: [g["lr"] for g in l.optim.param_groups]  # noqa: E731
+    for fraction, expected in ((0.0, 1e-4), (0.5, 5.5e-5), (1.0, 1e-5), (1.3, 1e-5)):
+        decaying.set_progress(fraction)
+        constant.set_progress(fraction)
+        assert lr(decaying) == pytest.approx([expected]) and lr(constant) == [1e-4]
+    decaying.set_progress(0.25)
+    again = learner(lr_end=1e-5)
+    again.load_state_dict(decaying.state_dict())
+    assert lr(again) == pytest.approx([7.75e-5])  # a resumed run steps on with the same rate
+
+
 def test_options_off_keep_the_papers_network_and_state_dict():
     torch.manual_seed(0)
     names = list(robot_qnet("tiled", 4, 100, width=8).state_dict())
@@ -118,6 +131,7 @@ def test_options_off_keep_the_papers_network_and_state_dict():
     (("sensors.layer_norm=true",), "sensors.layer_norm"),
     (("robot.dueling=true", "robot.network=table1"), "robot.network"),
     (("robot.priority_alpha=1.5",), "robot.priority_alpha"),
+    (("robot.lr_end=0.01",), "robot.lr_end"),  # above lr: a rise, not a decay
 ])
 def test_bad_option_combinations_are_refused_naming_the_key(overrides, key):
     with pytest.raises(ValueError, match=key.replace(".", r"\.")):

@@ -31,7 +31,7 @@ LATER_DEFAULTS = {f"{g}.{k}": v for g in ("robot", "sensors")
                   for k, v in (("learner", "independent"), ("credit", "window"), ("mixing_embed_dim", 32),
                                ("demo_planner", None), ("demo_episodes", 1_000), ("demo_share", 0.25),
                                ("demo_margin", 0.8), ("demo_weight", 1.0), ("demo_pretrain_steps", 0),
-                               ("team_network", "shared"))}
+                               ("team_network", "shared"), ("lr_end", None))}
 LATER_DEFAULTS["compile"] = False
 LATER_DEFAULTS["budget.curve_n_test"] = 0
 LATER_DEFAULTS["budget.final_robot_episodes"] = 0

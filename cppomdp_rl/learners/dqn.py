@@ -44,6 +44,7 @@ class DQNConfig(LearnerConfig):
     # (a network per robot, evaluated in one call).
     team_network: str = "shared"
     lr: float = 1e-3  # Table II's ζ = 1e-5 does not move in 10^4-10^5 steps (docs/fidelity.md)
+    lr_end: Optional[float] = None  # the lr falls linearly to this over each phase; null: constant (the paper's)
     gamma: float = 0.95  # Table II's λ; for the sensors, per decision (K_p slots)
     n_steps: int = 1  # robot only: n-step TD targets (1 = the paper's one-step DQN)
     double_dqn: bool = False
@@ -105,6 +106,8 @@ class DQNConfig(LearnerConfig):
         need(self.network in ARCHITECTURES, "network", f"one of {ARCHITECTURES}")
         need(self.width >= 1, "width", ">= 1")
         need(finite_in(self.lr, 0, 1, open_lo=True), "lr", "finite, in (0, 1]")
+        need(self.lr_end is None or finite_in(self.lr_end, 0, self.lr, open_lo=True), "lr_end",
+             f"null or finite, in (0, lr={self.lr}]")
         need(isinstance(self.n_steps, int) and self.n_steps >= 1, "n_steps", "an integer >= 1")
         # Mixing: the buoys, or a team of robots (env.n_robots > 1, checked with the env: config/schema.py).
         need(self.learner in LEARNERS, "learner", f"one of {LEARNERS}")
@@ -354,6 +357,9 @@ class DQNLearner:
         f = min(1.0, fraction / c.eps_fraction)
         eps = c.eps_init + (c.eps_end - c.eps_init) * f
         self.egreedy.eps.fill_(eps)
+        if c.lr_end is not None:  # from the phase's progress, as ε: a resumed run sets the same
+            for group in self.optim.param_groups:
+                group["lr"] = c.lr + (c.lr_end - c.lr) * min(1.0, fraction)
         return eps
 
     @property

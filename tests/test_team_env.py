@@ -293,6 +293,15 @@ def test_a_team_is_evaluated_with_the_belief_planner():
     assert 4 * res["success_rate"] <= visits <= 4 and 0.5 <= res["target_lead_share"] <= 1
 
 
+def test_the_evaluate_command_prints_a_teams_per_robot_figures(capsys):
+    from cppomdp_rl.cli.evaluate import EvaluateConfig, run
+
+    env = EnvConfig(task="muling", n_robots=2, n_targets=4)
+    res = run(EvaluateConfig(robot="oracle", n_test=16, num_envs=8, env=env))
+    line = capsys.readouterr().out.splitlines()[-1]
+    assert line.startswith("per robot: docked median") and f"lead robot's share {res['target_lead_share']:.0%}" in line
+
+
 def test_the_target_split_reads_each_episodes_visits_per_robot():
     from cppomdp_rl.training.evaluation import target_split
 

@@ -32,6 +32,14 @@ def test_a_curve_point_follows_every_checkpoint_of_every_phase(curve_run):
             assert 0 < p["phase_wall_s"] <= phase["wall_s"] + 1e-6
     times = [p["train_wall_s"] for phase in r["phases"] for p in phase["curve"]]
     assert times == sorted(times) and times[-1] <= r["train_wall_s"] + 1e-6
+    # and in TensorBoard, per phase, as many points as the record holds
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    board = EventAccumulator(str(curve_run[0] / "tensorboard"))
+    board.Reload()
+    for phase in r["phases"]:
+        logged = [e.value for e in board.Scalars(f"{phase['tag']}/greedy_success_rate")]
+        assert logged == pytest.approx([p["success_rate"] for p in phase["curve"]])
 
 
 def test_the_curve_changes_nothing_the_run_trains_or_tests(curve_run, smoke_run):

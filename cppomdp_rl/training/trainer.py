@@ -251,9 +251,12 @@ class Trainer:
             out = evaluate(self.cfg.env, self.learners["robot"].greedy, self.sender_for(phase, seed),
                            self.cfg.budget.curve_n_test, self.cfg.budget.eval_envs, seed, self.cfg.device,
                            self.cfg.env_backend)
+        point = {k: out[k] for k in ("n_step_mean", "n_step_p50", "success_rate")}
         rec.setdefault("curve", []).append({
-            "episodes": self.phase_episodes, "train_wall_s": self.train_wall_s, "phase_wall_s": rec["wall_s"], **{k: out[k] for k in ("n_step_mean", "n_step_p50",
-                                                                             "success_rate")}})
+            "episodes": self.phase_episodes, "train_wall_s": self.train_wall_s, "phase_wall_s": rec["wall_s"], **point})
+        if self.logger is not None:  # beside the ε-greedy training figures: what the test will see
+            for k, v in point.items():
+                self.logger.log_scalar(f"{phase.tag}/greedy_{k}", float(v), step=self.global_frames())
         self._clock = time.perf_counter()
 
     def chunk_line(self, phase: Phase, new_episodes: int) -> str:

@@ -4,10 +4,13 @@
 # +study=counted_muling's 25 000 robot episodes at Table II's collector shape, with 2x or 4x its
 # replay ratio (64 or 128 gradient steps of 128 samples per 4 096-slot batch instead of 32). The
 # target is the belief planner's success on the same information (CC 88.6 %, RC 83.9 %;
-# +study=belief_planner) within 25 000 episodes. One variant file per replay ratio in
+# +study=belief_planner) within 25 000 episodes. One variant file per learner setting in
 # conf/study/counted_replay/; 3 seeds, 10 000 test episodes each, a greedy test of 1 000 episodes
-# after every 2 500.
+# after every 2 500. The sweep trains the replay ratios (rr4, rr2):
 #   python -m cppomdp_rl -m +study=counted_replay hydra/launcher=local_parallel study.runs_dir=$HOME/runs
+# and the RC robot's further settings (rr4_eps02*: ε to 0.02, double DQN, a falling learning rate) by name:
+#   python -m cppomdp_rl -m +study=counted_replay hydra/launcher=local_parallel study.runs_dir=$HOME/runs \
+#     +experiment=rc_muling +study/counted_replay=rr4_eps02_lr_decay seed=0,1,2
 # Results: experiments/results/counted_replay/ and docs/results/counted_replay.md.
 defaults:
   - /study_base: training   # threads, progress, run folders, callback

@@ -105,16 +105,22 @@ def run(ec: EvaluateConfig) -> dict:
     print("N_step mean {n_step_mean:.2f}  p5 {n_step_p5:.0f}  p25 {n_step_p25:.0f}  median {n_step_p50:.0f}  "
           "p75 {n_step_p75:.0f}  p95 {n_step_p95:.0f}  success {success_rate:.1%}  "
           "tx/slot {transmissions_per_comm_slot:.2f}  collisions/slot {collisions_per_comm_slot:.3f}".format(**res))
-    if "robot_n_step_p50" in res:  # a team: per robot
-        print("per robot: docked median " + " / ".join(f"{v:.0f}" for v in res["robot_n_step_p50"])
-              + ", docked " + " / ".join(f"{v:.1%}" for v in res["robot_docked_rate"])
-              + ("" if res.get("target_lead_share") is None else
-                 ", targets " + " / ".join(f"{v:.2f}" for v in res["robot_targets_mean"])
-                 + f" (the lead robot's share {res['target_lead_share']:.0%}, every robot visits one in "
-                 f"{res['targets_every_robot_rate']:.0%})"))
+    if "robot_n_step_p50" in res:  # a team
+        print(team_line(res))
     if ec.out:
         Path(ec.out).write_text(json.dumps({k: v for k, v in res.items() if k != "n_step_all"}, indent=1))
     return res
+
+
+def team_line(res: dict) -> str:
+    """A team's per-robot figures: docking, and on muling the targets each robot visited."""
+    join = lambda values, fmt: " / ".join(format(v, fmt) for v in values)  # noqa: E731
+    line = (f"per robot: docked median {join(res['robot_n_step_p50'], '.0f')}, "
+            f"docked {join(res['robot_docked_rate'], '.1%')}")
+    if res.get("target_lead_share") is not None:
+        line += (f", targets {join(res['robot_targets_mean'], '.2f')} (the lead robot's share "
+                 f"{res['target_lead_share']:.0%}, every robot visits one in {res['targets_every_robot_rate']:.0%})")
+    return line
 
 
 def study_row(ec: EvaluateConfig, env_cfg: EnvConfig, robot: str):

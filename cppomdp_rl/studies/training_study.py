@@ -171,10 +171,8 @@ def collect(name: str, runs_dir: Path, results_dir: Path, page_dir: Optional[Pat
     calls its `summary` function. Returns the names of the runs it kept. A kept run's packed copy in
     `stopped_root/<name>/` (if given) is removed: it is finished. `keep_policies`, `keep_curves`
     None: the `study.keep_policies`, `study.keep_curves` of conf/study/<name>.yaml (default true)."""
-    if keep_policies is None:
-        keep_policies = bool(study_setting(name, "keep_policies", True))
-    if keep_curves is None:
-        keep_curves = bool(study_setting(name, "keep_curves", True))
+    setting = lambda key, given: bool(study_setting(name, key, True)) if given is None else given  # noqa: E731
+    keep_policies, keep_curves = setting("keep_policies", keep_policies), setting("keep_curves", keep_curves)
     out = results_dir / name
     newly = []
     for results in sorted((runs_dir / name).glob("*/results.json")):

@@ -23,6 +23,13 @@ LIVE = "_live"  # [B] bool: the grid has not yet played its quota
 TEAM_KEYS = ("robot_n_step", "robot_docked", "robot_targets")
 
 
+def team_keys(env_cfg: EnvConfig) -> tuple[str, ...]:
+    """The per-robot keys a run of `env_cfg` records: none for one robot; a team's targets on muling only."""
+    if env_cfg.n_robots == 1:
+        return ()
+    return TEAM_KEYS if env_cfg.task == "muling" else tuple(k for k in TEAM_KEYS if k != "robot_targets")
+
+
 def evaluation_seed(seed: int) -> int:
     """The seed of a run's test grids: they differ from every training chunk's (trainer.chunk_seed)."""
     return (seed + 1_000_003) % (2**31)
@@ -165,7 +172,7 @@ def evaluate(
     policy = TensorDictSequential(robot, sender)
     played = torch.zeros(num_envs, dtype=torch.long, device=env.device)
     link = ("deliveries", "lost", "delayed") if env.link is not None else ()  # the link's counters
-    team = TEAM_KEYS[:2 + (env_cfg.task == "muling")] if env_cfg.n_robots > 1 else ()  # per robot (TeamEnv)
+    team = team_keys(env_cfg)
     team += tuple(getattr(env, "send_counts", ()))  # robots that send (TeamEnv): per robot
     rows = {k: [] for k in ("n_step", "success", "transmissions", "collisions", *link, *team)}
     repeats = RepeatCounter(num_envs, env.device) if env.channel.action_is_block else None

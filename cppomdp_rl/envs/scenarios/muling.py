@@ -31,8 +31,11 @@ class Muling(Scenario):
             self.targets[rows] = torch.where(self.active[rows][..., None], moved, t)
 
     def visit(self, pos, mask):
-        if pos.dim() == 2:  # one robot: [B, 2], [B]
-            return self.visit(pos[:, None], mask[:, None])[:, 0]
+        if pos.dim() == 2:  # one robot: [B, 2], [B] (the hot path: no robot axis to resolve)
+            here = same_cell(self.targets, pos[:, None]) & mask[:, None]  # [B, T]
+            visited = (self.active & here).sum(1)
+            self.active = self.active & ~here
+            return visited
         here = same_cell(self.targets[:, :, None], pos[:, None]) & mask[:, None]  # [B, T, robots]
         now = self.active[..., None] & here
         self.active = self.active & ~here.any(-1)

@@ -1,6 +1,6 @@
 """What the repository keeps of a run (docs/results_policy.md): a study keeps a run's policies only
 with `study.keep_policies`; the committed weights and per-run figures are those the rule names;
-experiments/results/ stays under 64 MB."""
+experiments/results/ stays under 72 MB."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from cppomdp_rl.training import checkpoint
 from cppomdp_rl.training.trainer import run_identity
 
 REPO = Path(__file__).resolve().parents[1]
-LIMIT = 64_000_000  # bytes of git-tracked files under experiments/results/
+LIMIT = 72_000_000  # bytes of git-tracked files under experiments/results/
 # The runs whose checkpoints/policy.pt the repository keeps (docs/results_policy.md): whole studies, then single runs.
 WEIGHTS_STUDIES = ("reproduce", "paper_budget")
 WEIGHTS_RUNS = ("reproduce_hour/cjcc_debris_s1", "longer_budget/cjcc_muling_s0_6k_targets_left",

@@ -8,7 +8,8 @@
 # conf/study/counted_replay/; 3 seeds, 10 000 test episodes each, a greedy test of 1 000 episodes
 # after every 2 500. The sweep trains the replay ratios (rr4, rr2):
 #   python -m cppomdp_rl -m +study=counted_replay hydra/launcher=local_parallel study.runs_dir=$HOME/runs
-# and the RC robot's further settings (rr4_eps02*: ε to 0.02, double DQN, a falling learning rate) by name:
+# and the RC robot's further settings (rr4_eps02*: ε to 0.02, double DQN, a falling learning rate, C51,
+# periodic resets of the head) by name:
 #   python -m cppomdp_rl -m +study=counted_replay hydra/launcher=local_parallel study.runs_dir=$HOME/runs \
 #     +experiment=rc_muling +study/counted_replay=rr4_eps02_lr_decay seed=0,1,2
 # Results: experiments/results/counted_replay/ and docs/results/counted_replay.md.

@@ -31,7 +31,8 @@ LATER_DEFAULTS = {f"{g}.{k}": v for g in ("robot", "sensors")
                   for k, v in (("learner", "independent"), ("credit", "window"), ("mixing_embed_dim", 32),
                                ("demo_planner", None), ("demo_episodes", 1_000), ("demo_share", 0.25),
                                ("demo_margin", 0.8), ("demo_weight", 1.0), ("demo_pretrain_steps", 0),
-                               ("team_network", "shared"), ("lr_end", None))}
+                               ("team_network", "shared"), ("lr_end", None), ("atoms", 0), ("v_min", -5.0),
+                               ("v_max", 15.0), ("reset_every", 0), ("reset_part", "head"), ("reset_keep", 0.0))}
 LATER_DEFAULTS["compile"] = False
 LATER_DEFAULTS["budget.curve_n_test"] = 0
 LATER_DEFAULTS["budget.final_robot_episodes"] = 0

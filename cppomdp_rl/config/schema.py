@@ -193,7 +193,8 @@ def validate(cfg: TrainConfig) -> TrainConfig:
         need(cfg.env_backend != "fused", "env_backend", cfg.env_backend,
              "'auto' or 'torch' with env.n_robots > 1 (several robots run on the tensor step)")
         need(cfg.robot.algorithm == "dqn", "learner@robot", cfg.robot.algorithm, "dqn with env.n_robots > 1")
-        for key, off in (("prioritized", False), ("n_steps", 1), ("demo_planner", None)):
+        for key, off in (("prioritized", False), ("n_steps", 1), ("demo_planner", None), ("atoms", 0),
+                         ("reset_every", 0)):
             need(getattr(cfg.robot, key) == off, f"robot.{key}", getattr(cfg.robot, key),
                  f"{off!r} with env.n_robots > 1 (not built for a team of robots)")
     credit = credit_error(sn.credit, cfg.env)  # the check SensorDecisionEnv makes, before any work

@@ -14,13 +14,14 @@ from typing import ClassVar, Optional
 
 import numpy as np
 import torch
+from torch import nn
 from tensordict import TensorDict, TensorDictBase
 from tensordict.nn import TensorDictModule, TensorDictSequential
 from torchrl.data import (Categorical, LazyTensorStorage, TensorDictPrioritizedReplayBuffer,
                           TensorDictReplayBuffer)
 from torchrl.data.postprocs import MultiStep
-from torchrl.modules import EGreedyModule, QValueModule
-from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate, ValueEstimators
+from torchrl.modules import DistributionalDQNnet, DistributionalQValueModule, EGreedyModule, QValueModule
+from torchrl.objectives import DistributionalDQNLoss, DQNLoss, HardUpdate, SoftUpdate, ValueEstimators
 
 from ..envs.config import EnvConfig
 from ..envs.sensor_decision_env import CREDITS
@@ -31,6 +32,8 @@ from .networks import ARCHITECTURES, PRECISIONS, ROBOT_ONLY, SensorQNet, robot_q
 GROUPS = ("robot", "sensors")
 LEARNERS = ("independent", "vdn", "qmix")
 TEAM_NETWORKS = ("shared", "shared_id", "independent")
+RESET_PARTS = ("head", "all")
+MAX_RETURN = 1e6  # C51's support bounds (env.rho and env.sigma are capped alike: envs/config.py)
 
 
 @dataclass
@@ -77,6 +80,22 @@ class DQNConfig(LearnerConfig):
     priority_beta: float = 0.4
     dueling: bool = False  # robot only: Q = V + A - mean(A) from the trunk's features (Wang et al. 2016)
     layer_norm: bool = False  # robot only: LayerNorm on the trunk's features and in the head
+    # Distributional DQN (C51, Bellemare et al. 2017), one robot only: the network gives each action a
+    # distribution over `atoms` returns evenly spaced on [v_min, v_max], fitted by TorchRL's
+    # DistributionalDQNLoss (cross-entropy to the projected target, the next action picked by the
+    # online network, so double_dqn must be true); greedy acts on the expected return. 0: a scalar Q.
+    # The default support holds every return of the robot's reward: −σ/(1−γ) ≥ −4.4 and ρ + σ/(1−γ) ≤ 14.4.
+    atoms: int = 0
+    v_min: float = -5.0
+    v_max: float = 15.0
+    # Periodic resets (Nikishin et al. 2022; D'Oro et al. 2023 at high replay ratios): every
+    # `reset_every` gradient steps the `reset_part` ("head": the layers after the convolutions;
+    # "all") is re-drawn as at initialisation and blended, θ ← reset_keep·θ + (1 − reset_keep)·θ_fresh
+    # (0: a full reset; shrink and perturb, Ash & Adams 2020, above 0); the target network takes the
+    # same weights and Adam forgets their moments. The replay buffer stays. 0: never.
+    reset_every: int = 0
+    reset_part: str = "head"
+    reset_keep: float = 0.0
     # Learning from a planner's demonstrations (DQfD, Hester et al. 2018), robot only; a departure
     # from the paper's method (docs/fidelity.md). At the start of each robot phase the planner
     # ("belief": the same information as the robot; "oracle": the true map) plays `demo_episodes`
@@ -152,6 +171,25 @@ class DQNConfig(LearnerConfig):
              "an integer >= 0")
         if self.dueling or self.layer_norm:
             need(self.network == "tiled", "network", "'tiled' with dueling or layer_norm")
+        need(isinstance(self.atoms, int) and (self.atoms == 0 or self.atoms >= 2), "atoms", "0 or an integer >= 2")
+        need(finite_in(self.v_min, -MAX_RETURN, MAX_RETURN), "v_min", f"finite, in [-{MAX_RETURN:g}, {MAX_RETURN:g}]")
+        need(finite_in(self.v_max, self.v_min, MAX_RETURN) and self.v_max > self.v_min, "v_max",
+             f"finite, above v_min={self.v_min} and at most {MAX_RETURN:g}")
+        if self.atoms:
+            need(name == "robot", "atoms", "0 for the sensors (C51 is the robot's option)")
+            need(self.double_dqn, "double_dqn", "True with atoms (TorchRL's DistributionalDQNLoss always "
+                 "picks the next action with the online network)")
+            need(self.loss_function == "l2", "loss_function", "'l2' with atoms (C51's loss is a cross-entropy)")
+            need(self.learner == "independent", "learner", "'independent' with atoms")
+            need(self.demo_planner is None, "demo_planner", "null with atoms (the large margin is on scalar Q-values)")
+        need(isinstance(self.reset_every, int) and self.reset_every >= 0, "reset_every", "an integer >= 0")
+        need(self.reset_part in RESET_PARTS, "reset_part", f"one of {RESET_PARTS}")
+        if self.reset_every:
+            need(name == "robot", "reset_every", "0 for the sensors (resets are the robot's option)")
+            need(self.team_network == "shared", "reset_every", "0 with team_network other than 'shared'")
+            need(self.reset_part == "all" or self.network == "tiled", "reset_part",
+                 f"'all' with network={self.network!r} (only the tiled network has a head apart from its convolutions)")
+        need(finite_in(self.reset_keep, 0, 1) and self.reset_keep < 1, "reset_keep", "in [0, 1)")
         need(finite_in(self.gamma, 0, 1), "gamma", "in [0, 1]")
         need(self.loss_function in ("l2", "smooth_l1", "l1"), "loss_function", "'l2', 'smooth_l1' or 'l1'")
         need(self.batch_size >= 1, "batch_size", ">= 1")
@@ -207,16 +245,34 @@ def greedy_policy(group: str, cfg: DQNConfig, env_cfg: EnvConfig, device: torch.
                          N=env_cfg.N, block=env_cfg.block, width=cfg.width, channels=4)
     elif group == "robot":
         net = robot_qnet(cfg.network, env_cfg.robot_actions, env_cfg.aoi_max, N=env_cfg.N, block=env_cfg.block, width=cfg.width,
-                         dueling=cfg.dueling, layer_norm=cfg.layer_norm)
+                         dueling=cfg.dueling, layer_norm=cfg.layer_norm, atoms=cfg.atoms)
     else:
         net = SensorQNet(cfg.network, env_cfg.n_sensors, env_cfg.sensor_actions, env_cfg.aoi_max,
                          share_params=cfg.share_params, N=env_cfg.N, block=env_cfg.block, width=cfg.width)
     net.set_precision(precision)
     keys = {k: (group, k) for k in ("observation", "action", "action_value", "chosen_action_value")}
     qnet = TensorDictModule(net, in_keys=[keys["observation"]], out_keys=[keys["action_value"]]).to(device)
+    if cfg.atoms:
+        return DistributionalGreedy(qnet, torch.linspace(cfg.v_min, cfg.v_max, cfg.atoms, device=device),
+                                    keys["action_value"], keys["action"])
     qvalue = QValueModule(action_space="categorical", action_value_key=keys["action_value"],
                           out_keys=[keys["action"], keys["action_value"], keys["chosen_action_value"]])
     return TensorDictSequential(qnet, qvalue)
+
+
+class DistributionalGreedy(TensorDictSequential):
+    """C51's greedy policy: the Q-network's logits [*, atoms, actions] → log-probabilities over the
+    atoms → the action of the highest expected return. TorchRL's DistributionalQValueActor, with the
+    group's nested keys (the actor writes a top-level "action"); DistributionalDQNLoss reads the
+    `support` buffer and `action_space` from it."""
+
+    action_space = "categorical"
+
+    def __init__(self, qnet: TensorDictModule, support: torch.Tensor, action_value_key, action_key):
+        super().__init__(qnet, DistributionalDQNnet(in_keys=[action_value_key], out_keys=[action_value_key]),
+                         DistributionalQValueModule("categorical", support=support, action_value_key=action_value_key,
+                                                    out_keys=[action_key, action_value_key]))
+        self.register_buffer("support", support)
 
 
 class DQNLearner:
@@ -244,6 +300,11 @@ class DQNLearner:
         if cfg.team_network != "shared" and not self.shape:
             raise ValueError(f"{group}.team_network={cfg.team_network!r} is invalid: one robot has one network "
                              "(env.n_robots > 1, or 'shared')")
+        if cfg.atoms and self.shape:
+            raise ValueError(f"{group}.atoms={cfg.atoms} is invalid: C51 is for one robot (env.n_robots=1, or atoms=0)")
+        if cfg.reset_every and self.shape:
+            raise ValueError(f"{group}.reset_every={cfg.reset_every} is invalid: resets are for one robot "
+                             "(env.n_robots=1, or reset_every=0)")
         if cfg.learner != "independent" and not self.shape:
             raise ValueError(f"{group}.learner={cfg.learner!r} is invalid: one robot has nothing to mix "
                              "(env.n_robots > 1, or 'independent')")
@@ -306,6 +367,11 @@ class DQNLearner:
         c, k = self.cfg, self.keys
         if self.mixes:
             return mixing_loss(self.greedy, c, k, self.env_cfg, self.device)
+        if c.atoms:  # C51: TD0 is built in (γ^n with n-step targets); the priority is each row's cross-entropy
+            loss = DistributionalDQNLoss(self.greedy, gamma=c.gamma, delay_value=True)
+            loss.set_keys(action_value=k["action_value"], action=k["action"], reward=k["reward"], done=k["done"],
+                          terminated=k["terminated"])
+            return loss
         loss = DQNLoss(self.greedy, action_space="categorical", delay_value=True, double_dqn=c.double_dqn,
                        loss_function=c.loss_function)
         loss.set_keys(action_value=k["action_value"], action=k["action"], value=k["chosen_action_value"],
@@ -413,6 +479,8 @@ class DQNLearner:
         last = (torch.arange(steps.shape[-1], device=steps.device) + steps - 1)[..., None]  # [E, T, 1]
         for f, v in flags.items():
             out.set(("next", g, f), v.gather(-2, last))
+        if self.cfg.atoms:  # C51's loss broadcasts γ^n over the atoms: one per row, [E, T, 1]
+            out.set("steps_to_next_obs", steps.unsqueeze(-1))
         return out.exclude("gamma", "nonterminal", ("next", "original_reward"))
 
     def add(self, batch: TensorDictBase) -> int:
@@ -458,7 +526,27 @@ class DQNLearner:
             self.buffer.update_tensordict_priority(rows)
         self.updater.step()
         self.grad_steps += 1
+        if c.reset_every and self.grad_steps % c.reset_every == 0:
+            self.reset_weights()
         return loss.item()
+
+    def reset_weights(self) -> None:
+        """A periodic reset (`reset_every`): the `reset_part`'s parameters re-drawn as a fresh network's
+        and blended with `reset_keep` of the old; the target network takes them too, and Adam
+        forgets their moments. Not written in TorchRL; the fresh draw comes from torch's generator,
+        which a checkpoint holds, so a resumed run resets to the same weights."""
+        c = self.cfg
+        net = self.greedy[0].module
+        part = net if c.reset_part == "all" else nn.ModuleList(list(net)[2:])  # tiled: ObsScale, ConvNet, head
+        chosen = {id(p) for p in part.parameters()}
+        fresh = TensorDict.from_module(greedy_policy(self.group, c, self.env_cfg, self.device, self.precision))
+        online, target = self.loss.value_network_params, self.loss.target_value_network_params
+        with torch.no_grad():
+            for key, p in online.items(True, True):
+                if id(p) in chosen:
+                    p.mul_(c.reset_keep).add_(fresh.get(key), alpha=1 - c.reset_keep)
+                    target.get(key).copy_(p)
+                    self.optim.state.pop(p, None)
 
     def _descend(self, loss: torch.Tensor, what: str) -> None:
         """One optimizer step on `loss` with the gradient norm clipped; a NonFiniteLoss first if it is not finite."""

@@ -201,35 +201,42 @@ class DuelingHead(nn.Module):
     TorchRL's DuelingCnnDQNet / DuelingMlpDQNet bring their own trunks; this is the head alone, so
     that the tiled trunk stays as it is."""
 
-    def __init__(self, in_features: int, n_actions: int, num_cells: list[int], norm: dict):
+    def __init__(self, in_features: int, n_actions: int, num_cells: list[int], norm: dict, atoms: int = 0):
         super().__init__()
-        self.value = MLP(in_features=in_features, out_features=1, num_cells=num_cells, activation_class=nn.ReLU, **norm)
-        self.advantage = MLP(in_features=in_features, out_features=n_actions, num_cells=num_cells,
+        self.atoms = atoms  # > 0: a value and advantages per atom (C51's dueling head, as in Rainbow)
+        self.value = MLP(in_features=in_features, out_features=max(atoms, 1), num_cells=num_cells,
+                         activation_class=nn.ReLU, **norm)
+        self.advantage = MLP(in_features=in_features, out_features=n_actions * max(atoms, 1), num_cells=num_cells,
                              activation_class=nn.ReLU, **norm)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        a = self.advantage(x)
-        return self.value(x) + a - a.mean(-1, keepdim=True)
+        a, v = self.advantage(x), self.value(x)
+        if self.atoms:  # [*, atoms, actions]
+            a, v = a.unflatten(-1, (self.atoms, -1)), v.unsqueeze(-1)
+        return v + a - a.mean(-1, keepdim=True)
 
 
 def robot_qnet(arch: str, n_actions: int, aoi_max: int, N: int = 12, block: int = 4, width: int = 64,
-               dueling: bool = False, layer_norm: bool = False) -> nn.Module:
-    """[*, 4, N, N] uint8 → [*, n_actions] Q-values. `dueling` and `layer_norm` (tiled only) change
-    the head: two streams, and LayerNorm on the trunk's features and after each hidden layer."""
+               dueling: bool = False, layer_norm: bool = False, atoms: int = 0) -> nn.Module:
+    """[*, 4, N, N] uint8 → [*, n_actions] Q-values, or with `atoms` > 0 [*, atoms, n_actions] logits
+    of each action's return distribution (C51). `dueling` and `layer_norm` (tiled only) change the
+    head: two streams, and LayerNorm on the trunk's features and after each hidden layer."""
+    out = n_actions * max(atoms, 1)
+    per_atom = [nn.Unflatten(-1, (atoms, n_actions))] if atoms else []
     if arch in ("mlp", "ego"):
         side = 2 * N - 1 if arch == "ego" else N
         layers = [ObsScale(channel_scales(4, aoi_max))] + ([EgoCentre(N)] if arch == "ego" else [])
-        return RobotQNet(*layers, nn.Flatten(-3), MLP(in_features=4 * side * side, out_features=n_actions,
-                                                          num_cells=MLP_CELLS, activation_class=nn.ReLU))
+        return RobotQNet(*layers, nn.Flatten(-3), MLP(in_features=4 * side * side, out_features=out,
+                                                          num_cells=MLP_CELLS, activation_class=nn.ReLU), *per_atom)
     conv, flat = _conv_kwargs(arch, 4, N, block, width)
     cells = _head_cells(arch)
     if not (dueling or layer_norm):  # the paper's network, as every committed run has it
-        head = [MLP(in_features=flat, out_features=n_actions, num_cells=cells, activation_class=nn.ReLU)]
+        head = [MLP(in_features=flat, out_features=out, num_cells=cells, activation_class=nn.ReLU), *per_atom]
     else:
         norm = dict(norm_class=nn.LayerNorm, norm_kwargs=[{"normalized_shape": c} for c in cells]) if layer_norm else {}
-        head = ([nn.LayerNorm(flat)] if layer_norm else []) + [
-            DuelingHead(flat, n_actions, cells, norm) if dueling else
-            MLP(in_features=flat, out_features=n_actions, num_cells=cells, activation_class=nn.ReLU, **norm)]
+        head = ([nn.LayerNorm(flat)] if layer_norm else []) + (
+            [DuelingHead(flat, n_actions, cells, norm, atoms)] if dueling else
+            [MLP(in_features=flat, out_features=out, num_cells=cells, activation_class=nn.ReLU, **norm), *per_atom])
     net = RobotQNet(ObsScale(channel_scales(4, aoi_max), channels_last=True), ConvNet(**conv), *head)
     return net.to(memory_format=torch.channels_last)  # conv weights NHWC too (loaded weights keep it)
 

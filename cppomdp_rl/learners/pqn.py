@@ -53,7 +53,7 @@ class PQNConfig(DQNConfig):
         need(finite_in(self.pqn_lambda, 0, 1), "pqn_lambda", "in [0, 1]")
         for key in ("pqn_epochs", "pqn_minibatches"):
             need(isinstance(getattr(self, key), int) and getattr(self, key) >= 1, key, "an integer >= 1")
-        for key in ("prioritized", "double_dqn", "demo_planner"):
+        for key in ("prioritized", "double_dqn", "demo_planner", "atoms", "reset_every"):
             need(not getattr(self, key), key, "off with PQN (no replay buffer, no target network)")
         need(self.n_steps == 1, "n_steps", "1 with PQN (its λ-returns span the batch)")
         return self

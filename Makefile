@@ -38,6 +38,7 @@ bench: $(STAMP) $(INTEROP)
 	$(PY) -m cppomdp_rl.bench.training --out bench_results/training.json
 	$(PY) -m cppomdp_rl.bench.training --budget paper --batches 12 --out bench_results/training_paper.json
 	$(PY) -m cppomdp_rl.bench.sensor_learners --out bench_results/sensor_learners.json
+	$(PY) -m cppomdp_rl.bench.malloc --out bench_results/malloc.json
 
 reproduce: $(STAMP)  # conf/study/reproduce_hour2.yaml: CJCC and DJCC at 3 seeds, then the benchmarks at seed 0
 	$(PY) -m cppomdp_rl -m +study=reproduce_hour2 hydra/launcher=local_parallel

@@ -4,6 +4,7 @@ Q-networks in place and learns what the eager networks learn; the training bench
 the networks' FLOPs and its --compare mode pairs two budgets."""
 
 import json
+import platform
 
 import pytest
 import torch
@@ -32,6 +33,7 @@ def test_a_run_writes_auto_precision_resolved_and_records_the_machine(tmp_path, 
     result = run_experiment(cfg, tmp_path / "run")
     assert result["config"]["precision"] == "fp32" and result["machine"]["native_bf16"] is False
     assert result["machine"]["precision"] == "fp32" and result["machine"]["compile"] is False
+    assert result["machine"]["malloc_keeps_freed"] is (platform.libc_ver()[0] == "glibc")
     assert "precision: fp32" in (tmp_path / "run" / "config.yaml").read_text()  # a resume keeps fp32
 
 

@@ -73,7 +73,7 @@ def test_an_override_with_resume_is_refused_naming_it(override, tmp_path, smoke_
     run_dir, before = copy_run(smoke_run("cc_muling")[0], tmp_path / "run")
     p = cli(f"resume={run_dir}", "progress=false", override, cwd=tmp_path)
     assert p.returncode == 2, (p.returncode, p.stderr[-2000:])
-    assert f"error: {override} is invalid with resume=" in p.stderr and "threads and progress" in p.stderr, p.stderr
+    assert f"error: {override} is invalid with resume=" in p.stderr and "threads and progress and keep_freed_memory" in p.stderr, p.stderr
     assert "Traceback" not in p.stderr
     assert tree_digest(run_dir) == before
     assert list(tmp_path.iterdir()) == [run_dir]

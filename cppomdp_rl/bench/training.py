@@ -32,7 +32,7 @@ from ..envs.channels import CHANNELS
 from ..envs.sensor_decision_env import SensorDecisionEnv
 from ..learners import make_learner
 from ..learners.dqn import DQNConfig, DQNLearner
-from ..machine import cpu_name, native_bf16, resolve_precision
+from ..machine import cpu_name, keep_freed_memory, native_bf16, resolve_precision
 from ..senders.base import CommSlotsOnly
 from .timing import rate
 
@@ -327,13 +327,17 @@ def main(argv=None):
     ap.add_argument("--precision", default="", help="fp32, bf16 or auto (with --budget; default: the budget's own)")
     ap.add_argument("--compare", nargs=2, metavar=("BASE", "NEW"), default=None,
                     help="two budgets' loops, paired batch by batch in this run, e.g. --compare paper paper_fast")
+    ap.add_argument("--malloc", choices=("keep", "default"), default="keep",
+                    help="keep: glibc keeps freed memory, as training does (machine.keep_freed_memory); default: glibc's own")
     a = ap.parse_args(argv)
+    keeps_freed = keep_freed_memory() if a.malloc == "keep" else False
     env_cfg = EnvConfig(task=a.task, channel=a.channel).validate()
     fused.resolve(a.env_backend, "cpu")  # a bad name fails before any work
     if a.batches < 1 or a.ceiling_every < 1:
         raise ValueError(f"--batches={a.batches} and --ceiling-every={a.ceiling_every} must be >= 1")
     meta = {"env_backend": a.env_backend, "torch_threads": torch.get_num_threads(),
-            "machine": cpu_name(), "cpus": os.cpu_count(), "torch": torch.__version__}
+            "machine": cpu_name(), "cpus": os.cpu_count(), "torch": torch.__version__,
+            "malloc_keeps_freed": keeps_freed}
     if a.compare:
         rows, peaks = compare_rows(*a.compare, a.task, a.batches, a.env_backend)
         write({"benchmark": "training", "compare": a.compare, "task": a.task, **meta, "roofline": peaks,

@@ -34,6 +34,7 @@ from hydra.core.config_store import ConfigStore
 
 from ..config import CONF_DIR, MAX_SEED
 from ..envs import EnvConfig
+from ..machine import keep_freed_memory
 from ..planners import ROBOTS, RandomRobot
 from ..studies.evaluation_study import EvaluationStudyConfig, done, row_path, write_row
 from ..training.evaluation import evaluate, evaluation_seed
@@ -68,6 +69,7 @@ def run(ec: EvaluateConfig) -> dict:
         import torch
 
         torch.set_num_threads(ec.threads)
+    keep_freed_memory()  # the same numbers, fewer page faults (machine.py)
     if (ec.robot in SB3_ROBOTS or ec.run_test_grids) and not ec.run_dir:
         key = "run_test_grids=True" if ec.run_test_grids else f"robot={ec.robot!r}"
         raise ValueError(f"{key} needs run_dir= (a finished run whose world and episodes it takes)")

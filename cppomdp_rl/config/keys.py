@@ -13,14 +13,14 @@ from __future__ import annotations
 from dataclasses import asdict, is_dataclass
 
 # How a run is carried out, not what it computes: the same numbers whatever their values.
-HOW_RUN = ("resume", "progress", "threads", "figures", "env_backend")
+HOW_RUN = ("resume", "progress", "threads", "figures", "env_backend", "keep_freed_memory")
 # The size of the final test: what the results measure, not the training trajectory.
 EVALUATION_SIZE = ("budget.n_test", "budget.planner_n_test", "budget.eval_envs")
 # Left out of a checkpoint's identity: a resume may run with other threads or progress bar, or a
 # config.yaml's evaluation size edited.
 TRAJECTORY_FREE = HOW_RUN + EVALUATION_SIZE
 # The keys a command line may give with resume=: a resumed run keeps the config it started with.
-RESUME_OVERRIDES = ("threads", "progress")
+RESUME_OVERRIDES = ("threads", "progress", "keep_freed_memory")
 # Top-level sections a run's config.yaml may hold that say where the run belongs, not what it is (the
 # study that made it: cppomdp_rl/studies/config.py); a run's own config leaves them out.
 CONTEXT_SECTIONS = ("study",)

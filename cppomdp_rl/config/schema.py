@@ -87,6 +87,9 @@ class TrainConfig:
     progress: bool = True  # console progress bar; false (studies, background runs): a line per 5 % of a phase
     figures: bool = True
     threads: int = 0  # torch intra-op threads; 0 keeps torch's default
+    # glibc keeps freed memory for reuse instead of faulting it in anew (machine.keep_freed_memory):
+    # the same numbers, ~1.5x faster gradient steps on a VM; false: glibc's default, a smaller resident set.
+    keep_freed_memory: bool = True
     # The simulator's step: "fused" (C++ loops, CPU only), "torch" (tensor ops, any device) or
     # "auto" (fused on the CPU when it builds). The same trajectories either way, bit for bit.
     env_backend: str = "auto"
@@ -212,6 +215,7 @@ def validate(cfg: TrainConfig) -> TrainConfig:
     need(isinstance(cfg.seed, int) and 0 <= cfg.seed <= MAX_SEED, "seed", cfg.seed, "an integer in [0, 2**63-1]")
     check_device(cfg.device)
     need(cfg.threads >= 0, "threads", cfg.threads, ">= 0")
+    need(isinstance(cfg.keep_freed_memory, bool), "keep_freed_memory", cfg.keep_freed_memory, "true or false")
     need(cfg.precision in (*PRECISIONS, "auto"), "precision", cfg.precision, f"one of {(*PRECISIONS, 'auto')}")
     need(isinstance(cfg.compile, bool), "compile", cfg.compile, "true or false")
     need(cfg.env_backend in BACKENDS, "env_backend", cfg.env_backend, f"one of {BACKENDS}")

@@ -17,7 +17,7 @@ from omegaconf import OmegaConf
 from ..config import TrainConfig, validate
 from ..config.keys import CONTEXT_SECTIONS, RESUME_OVERRIDES
 from ..learners import config_class_of
-from ..machine import cpu_name, native_bf16, resolve_precision
+from ..machine import cpu_name, keep_freed_memory, native_bf16, resolve_precision
 from . import checkpoint, figures
 from .evaluation import evaluate, evaluation_seed
 from .trainer import Trainer, curve
@@ -110,6 +110,7 @@ def train_and_evaluate(cfg: TrainConfig, run_dir: Path, resume: bool) -> dict:
     state = checkpoint.load(last) if resume else None
     if cfg.threads:
         torch.set_num_threads(cfg.threads)
+    keeps_freed = cfg.keep_freed_memory and keep_freed_memory()  # the same numbers, fewer page faults (machine.py)
     if state is None:
         write_text(run_dir / CONFIG_FILE, OmegaConf.to_yaml(OmegaConf.structured(cfg)))
     trainer = Trainer(cfg, run_dir)
@@ -142,7 +143,8 @@ def train_and_evaluate(cfg: TrainConfig, run_dir: Path, resume: bool) -> dict:
         "phases": trainer.records, "train_wall_s": trainer.train_wall_s, "eval_wall_s": eval_wall,
         "machine": {"platform": platform.platform(), "cpu": cpu_name(), "torch": torch.__version__,
                     "threads": torch.get_num_threads(), "device": cfg.device,
-                    "native_bf16": native_bf16(cfg.device), "precision": cfg.precision, "compile": cfg.compile},
+                    "native_bf16": native_bf16(cfg.device), "precision": cfg.precision, "compile": cfg.compile,
+                    "malloc_keeps_freed": keeps_freed},
         "evaluation": {k: v for k, v in learned.items() if k != "n_step_all"},
         "oracle_planner": {k: v for k, v in planner.items() if not k.startswith("heatmap") and k != "n_step_all"},
     }

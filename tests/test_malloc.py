@@ -24,6 +24,7 @@ learner = DQNLearner("robot", DQNConfig(width=32, batch_size=128, warmup=0, upda
 for seed in range(4):
     learner.buffer.extend(transitions(B=128, seed=seed))
 learner.update()  # the first steps allocate what the process then reuses
+learner.update()
 before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
 learner.update()
 print(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
@@ -31,7 +32,7 @@ print(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
 
 
 def page_faults(mode: str) -> int:
-    """Minor page faults of 5 gradient steps (batch 128, width 32) after 5 warm-up steps."""
+    """Minor page faults of 5 gradient steps (batch 128, width 32) after 10 warm-up steps."""
     out = subprocess.run([sys.executable, "-c", STEPS, mode, str(Path(__file__).parent)], capture_output=True,
                          text=True, check=True)
     return int(out.stdout.split()[-1])
@@ -42,7 +43,7 @@ def test_kept_memory_is_reused_without_faulting_its_pages_in_again():
     default, keep = page_faults("default"), page_faults("keep")
     map_mb = 128 * 32 * 12 * 12 * 4 / 2**20  # one activation of the first convolution: 2.25 MB
     assert default * 4096 > 5 * map_mb * 2**20, default  # several of them faulted in every step
-    assert keep * 50 < default, (keep, default)
+    assert keep * 10 < default, (keep, default)  # 3-8 against ~15 000 measured; at worst one new 2 MB block
 
 
 @pytest.mark.e2e

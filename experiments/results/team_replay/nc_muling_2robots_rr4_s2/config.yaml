@@ -1,0 +1,164 @@
+experiment: nc_muling_2robots
+seed: 2
+device: cpu
+env:
+  task: muling
+  channel: distributed
+  'N': 12
+  K: 100
+  K_p: 5
+  blocks_per_side: 3
+  G: 9
+  v_l: 1.0
+  rho: 10.0
+  sigma: 0.22
+  sigma_schedule: constant
+  retreat_penalty: true
+  chi_move: attempted
+  eta: 1.0
+  targets_left_in_obs: true
+  n_targets: 4
+  n_robots: 2
+  robots_send: never
+  robot_send_p: 0.5
+  delivery: broadcast
+  drift_power: 2.0
+  aoi_cap: 0
+  robot_cell_stays_free: true
+  link:
+    model: ideal
+    p: 0.0
+    p_gb: 0.0
+    p_bg: 1.0
+    loss_good: 0.0
+    loss_bad: 1.0
+    delay: 0
+strategy:
+  name: nc
+  channel: distributed
+  learn_sensors: false
+  sender: silent
+  aloha_p: null
+budget:
+  name: paper
+  robot_episodes: 10000
+  sensor_episodes: 500000
+  final_robot_episodes: 0
+  n_rounds: 2
+  n_test: 10000
+  planner_n_test: 1000
+  num_envs: 256
+  frames_per_env: 16
+  sensor_num_envs: 0
+  sensor_frames_per_env: 0
+  checkpoint_every: 2500
+  eval_envs: 1000
+  curve_n_test: 1000
+robot:
+  network: tiled
+  width: 32
+  share_params: false
+  team_network: shared
+  lr: 0.001
+  lr_end: null
+  gamma: 0.95
+  n_steps: 1
+  double_dqn: false
+  loss_function: l2
+  batch_size: 128
+  buffer_size: 50000
+  updates_per_batch: 128
+  warmup: 1000
+  target_update: soft
+  tau: 0.01
+  hard_update_period: 500
+  eps_init: 0.9
+  eps_end: 0.1
+  eps_fraction: 0.2
+  explore_probs: null
+  max_grad_norm: 10.0
+  reset_between_rounds: false
+  clear_buffer_each_phase: true
+  learner: independent
+  credit: window
+  mixing_embed_dim: 32
+  prioritized: false
+  priority_alpha: 0.6
+  priority_beta: 0.4
+  dueling: true
+  layer_norm: false
+  atoms: 0
+  v_min: -5.0
+  v_max: 15.0
+  reset_every: 0
+  reset_part: head
+  reset_keep: 0.0
+  demo_planner: null
+  demo_episodes: 1000
+  demo_share: 0.25
+  demo_margin: 0.8
+  demo_weight: 1.0
+  demo_pretrain_steps: 0
+sensors:
+  network: tiled
+  width: 32
+  share_params: false
+  team_network: shared
+  lr: 0.001
+  lr_end: null
+  gamma: 0.95
+  n_steps: 1
+  double_dqn: false
+  loss_function: l2
+  batch_size: 128
+  buffer_size: 50000
+  updates_per_batch: 8
+  warmup: 1000
+  target_update: soft
+  tau: 0.01
+  hard_update_period: 500
+  eps_init: 0.9
+  eps_end: 0.1
+  eps_fraction: 0.2
+  explore_probs: null
+  max_grad_norm: 10.0
+  reset_between_rounds: false
+  clear_buffer_each_phase: true
+  learner: independent
+  credit: window
+  mixing_embed_dim: 32
+  prioritized: false
+  priority_alpha: 0.6
+  priority_beta: 0.4
+  dueling: false
+  layer_norm: false
+  atoms: 0
+  v_min: -5.0
+  v_max: 15.0
+  reset_every: 0
+  reset_part: head
+  reset_keep: 0.0
+  demo_planner: null
+  demo_episodes: 1000
+  demo_share: 0.25
+  demo_margin: 0.8
+  demo_weight: 1.0
+  demo_pretrain_steps: 0
+resume: null
+progress: false
+figures: true
+threads: 1
+keep_freed_memory: true
+env_backend: auto
+precision: fp32
+compile: false
+study:
+  name: team_replay
+  run: nc_muling_2robots_rr4_s2
+  runs_dir: /root/runs
+  results_dir: experiments/results
+  stopped_dir: experiments/stopped
+  keep_policies: false
+  keep_curves: true
+  page: docs/results
+  summary: null

@@ -186,7 +186,6 @@ class DQNConfig(LearnerConfig):
         need(self.reset_part in RESET_PARTS, "reset_part", f"one of {RESET_PARTS}")
         if self.reset_every:
             need(name == "robot", "reset_every", "0 for the sensors (resets are the robot's option)")
-            need(self.team_network == "shared", "reset_every", "0 with team_network other than 'shared'")
             need(self.reset_part == "all" or self.network == "tiled", "reset_part",
                  f"'all' with network={self.network!r} (only the tiled network has a head apart from its convolutions)")
         need(finite_in(self.reset_keep, 0, 1) and self.reset_keep < 1, "reset_keep", "in [0, 1)")
@@ -300,11 +299,9 @@ class DQNLearner:
         if cfg.team_network != "shared" and not self.shape:
             raise ValueError(f"{group}.team_network={cfg.team_network!r} is invalid: one robot has one network "
                              "(env.n_robots > 1, or 'shared')")
-        if cfg.atoms and self.shape:
-            raise ValueError(f"{group}.atoms={cfg.atoms} is invalid: C51 is for one robot (env.n_robots=1, or atoms=0)")
-        if cfg.reset_every and self.shape:
-            raise ValueError(f"{group}.reset_every={cfg.reset_every} is invalid: resets are for one robot "
-                             "(env.n_robots=1, or reset_every=0)")
+        for key in ("atoms", "reset_every"):  # the robot's options for one robot (sensors: refused by validate)
+            if getattr(cfg, key) and self.shape:
+                raise ValueError(f"{group}.{key}={getattr(cfg, key)} is invalid: one robot only (env.n_robots=1, or 0)")
         if cfg.learner != "independent" and not self.shape:
             raise ValueError(f"{group}.learner={cfg.learner!r} is invalid: one robot has nothing to mix "
                              "(env.n_robots > 1, or 'independent')")
